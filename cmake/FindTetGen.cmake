@@ -1,0 +1,12 @@
+# Finds TetGen 1.5 (Debian: libtet1.5-dev) and defines TetGen::TetGen.
+# tetgen.h defines a macro REAL that breaks OpenCV: include it in mesh/tetgen_mesher.cpp only.
+find_path(TETGEN_INCLUDE_DIR tetgen.h)
+find_library(TETGEN_LIBRARY tet)
+include(FindPackageHandleStandardArgs)
+find_package_handle_standard_args(TetGen REQUIRED_VARS TETGEN_LIBRARY TETGEN_INCLUDE_DIR)
+if(TetGen_FOUND AND NOT TARGET TetGen::TetGen)
+  add_library(TetGen::TetGen UNKNOWN IMPORTED)
+  set_target_properties(TetGen::TetGen PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}"
+                                                  INTERFACE_INCLUDE_DIRECTORIES "${TETGEN_INCLUDE_DIR}"
+                                                  INTERFACE_COMPILE_DEFINITIONS "TETLIBRARY")
+endif()
