@@ -1,5 +1,6 @@
 # vision knows nothing of mesh or fem (DESIGN.md): plain Eigen/OpenCV values in and out.
-add_library(beatsim_vision INTERFACE)
-add_library(beatsim::vision ALIAS beatsim_vision)
-target_include_directories(beatsim_vision INTERFACE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(beatsim_vision INTERFACE Eigen3::Eigen ${OpenCV_LIBS})
+file(GLOB BEATSIM_VISION_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/detail/*.cpp")
+beatsim_module(vision
+  SOURCES ${BEATSIM_VISION_SOURCES}
+  PUBLIC_DEPS Eigen3::Eigen ${OpenCV_LIBS})
