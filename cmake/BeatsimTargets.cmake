@@ -21,6 +21,13 @@ endfunction()
 # included as "<name>/<header>.hpp" from the repository root; files under <name>/detail/ are private.
 function(beatsim_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  if(NOT ARG_SOURCES)  # a module that is headers only so far
+    add_library(beatsim_${name} INTERFACE)
+    add_library(beatsim::${name} ALIAS beatsim_${name})
+    target_include_directories(beatsim_${name} INTERFACE "${PROJECT_SOURCE_DIR}")
+    target_link_libraries(beatsim_${name} INTERFACE ${ARG_PUBLIC_DEPS})
+    return()
+  endif()
   add_library(beatsim_${name} ${ARG_SOURCES})
   add_library(beatsim::${name} ALIAS beatsim_${name})
   target_include_directories(beatsim_${name} PUBLIC "${PROJECT_SOURCE_DIR}")
