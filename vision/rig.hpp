@@ -22,7 +22,7 @@ class RigError : public std::invalid_argument {
 };
 
 struct Camera {
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();          // pixels
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();                      // pixels
   Eigen::Matrix<double, 5, 1> D = Eigen::Matrix<double, 5, 1>::Zero();  // k1 k2 p1 p2 k3
 };
 
