@@ -22,16 +22,20 @@ int MotionPredictor::basis_size() const { return 1 + 2 * s_.heart_harmonics + 2 
 void MotionPredictor::basis(double t, double heart_hz, double resp_hz, double* row) const {
   int k = 0;
   row[k++] = 1.0;
-  const double wc = 2 * std::numbers::pi * heart_hz * t;
-  for (int h = 1; h <= s_.heart_harmonics; ++h) {
-    row[k++] = std::cos(h * wc);
-    row[k++] = std::sin(h * wc);
-  }
-  const double wr = 2 * std::numbers::pi * resp_hz * t;
-  for (int h = 1; h <= s_.resp_harmonics; ++h) {
-    row[k++] = std::cos(h * wr);
-    row[k++] = std::sin(h * wr);
-  }
+  // Harmonics by the angle-addition recurrence: two trigonometric calls per source, not 2H.
+  auto series = [&](double w, int harmonics) {
+    const double c1 = std::cos(w), s1 = std::sin(w);
+    double c = c1, sn = s1;
+    for (int h = 1; h <= harmonics; ++h) {
+      row[k++] = c;
+      row[k++] = sn;
+      const double next_c = c * c1 - sn * s1;
+      sn = sn * c1 + c * s1;
+      c = next_c;
+    }
+  };
+  series(2 * std::numbers::pi * heart_hz * t, s_.heart_harmonics);
+  series(2 * std::numbers::pi * resp_hz * t, s_.resp_harmonics);
 }
 
 // Least squares over the window; returns the residual sum of squares (all three axes).
@@ -76,8 +80,10 @@ void MotionPredictor::search_frequencies() {
   if (2 * heart <= s_.heart_max_hz && fit(2 * heart, resp, nullptr) <= 1.02 * fit(heart, resp, nullptr))
     heart *= 2;
   if (s_.resp_harmonics > 0)
-    resp = best_of(s_.resp_min_hz, s_.resp_max_hz, 0.005, [&](double f) { return fit(heart, f, nullptr); });
-  heart = best_of(heart - 0.01, heart + 0.01, 0.0005, [&](double f) { return fit(f, resp, nullptr); });
+    resp = best_of(s_.resp_min_hz, s_.resp_max_hz, 0.01, [&](double f) { return fit(heart, f, nullptr); });
+  heart = best_of(heart - 0.02, heart + 0.02, 0.001, [&](double f) { return fit(f, resp, nullptr); });
+  if (s_.resp_harmonics > 0)
+    resp = best_of(resp - 0.01, resp + 0.01, 0.001, [&](double f) { return fit(heart, f, nullptr); });
   heart_hz_ = heart;
   resp_hz_ = resp;
 }
