@@ -52,9 +52,12 @@ Eigen::MatrixX3i delaunay_2d(const std::vector<Eigen::Vector2d>& input) {
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j)
       for (int k = j + 1; k < n; ++k) {
-        const auto& a = p[static_cast<std::size_t>(i)];
-        double o = orient(a, p[static_cast<std::size_t>(j)], p[static_cast<std::size_t>(k)]);
-        if (std::abs(o) < area_eps) continue;
+        // Collinear in the input: skip (the perturbed sliver would have no area).
+        if (std::abs(orient(input[static_cast<std::size_t>(i)], input[static_cast<std::size_t>(j)],
+                            input[static_cast<std::size_t>(k)])) < area_eps)
+          continue;
+        const double o = orient(p[static_cast<std::size_t>(i)], p[static_cast<std::size_t>(j)],
+                                p[static_cast<std::size_t>(k)]);
         Eigen::Vector3i t = o > 0 ? Eigen::Vector3i(i, j, k) : Eigen::Vector3i(i, k, j);
         bool empty = true;
         for (int m = 0; m < n && empty; ++m)

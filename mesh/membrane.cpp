@@ -95,10 +95,20 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
     } else {
       in.top_point_sizes[static_cast<std::size_t>(centre)] = h_tip;
     }
+    // A dot near the circle would make slivers against the polygon: turn the polygon so that a
+    // vertex falls on the first such dot (the vertex then snaps onto it).
+    double phase = 0;
+    for (int d = 0; d < ndots; ++d) {
+      const Eigen::Vector2d off = g.dots[static_cast<std::size_t>(d)] - c;
+      if (d != centre && std::abs(off.norm() - r) < snap) {
+        phase = std::atan2(off.y(), off.x());
+        break;
+      }
+    }
     std::vector<int> loop;
     std::vector<Eigen::Vector2d> poly;
     for (int i = 0; i < m; ++i) {
-      const double phi = 2 * std::numbers::pi * i / m;
+      const double phi = phase + 2 * std::numbers::pi * i / m;
       const Eigen::Vector2d p = c + r * Eigen::Vector2d(std::cos(phi), std::sin(phi));
       int id = -1;
       for (int d = 0; d < ndots; ++d)

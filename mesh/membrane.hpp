@@ -21,8 +21,10 @@ namespace beatsim::mesh {
 // Node sets: "rim", "clamp" (every node on the side wall), "dots" (dot-id order), "top",
 // "bottom", "tip0", "tip1", ... (top nodes in tip k's polygon) and "indenter" (the tip nearest
 // the centre). A tip centre closer than a third of the tip spacing to a dot reuses the dot as its
-// centre vertex; a dot near a tip circle becomes a vertex of the tip polygon.
-// Throws SceneError for a tip circle crossing the rim or another tip, or a bad size.
+// centre vertex; the tip polygon is turned so that a vertex falls on a dot near its circle (a
+// second such dot, between vertices, is refused).
+// Throws SceneError for a tip circle crossing the rim or another tip, a dot on the rim of a tip
+// patch that cannot be made a vertex, or a bad size.
 TetMesh make_membrane_mesh(const Scene& scene,
                            const std::vector<Eigen::Vector2d>& tip_centres = {Eigen::Vector2d::Zero()});
 

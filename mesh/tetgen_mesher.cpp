@@ -68,6 +68,21 @@ TetMesh tetrahedralize_plc(const Plc& plc, const TetgenOptions& options) {
   if (!plc.points.allFinite() || (has_sizes && !plc.point_sizes.allFinite()))
     throw std::invalid_argument("tetgen: non-finite input point or size");
 
+  // Validate before allocating: tetgenio's destructor walks every facet it was given.
+  if (plc.facets.empty()) throw std::invalid_argument("tetgen: the PLC has no facets");
+  for (std::size_t f = 0; f < plc.facets.size(); ++f) {
+    if (plc.facets[f].empty() || plc.facets[f][0].size() < 3)
+      throw std::invalid_argument("tetgen: facet " + std::to_string(f) + " has no outline polygon");
+    for (const auto& poly : plc.facets[f]) {
+      if (poly.empty())
+        throw std::invalid_argument("tetgen: facet " + std::to_string(f) + " has an empty polygon");
+      for (int id : poly)
+        if (id < 0 || id >= np)
+          throw std::invalid_argument("tetgen: facet " + std::to_string(f) + " refers to point " +
+                                      std::to_string(id) + " of " + std::to_string(np));
+    }
+  }
+
   tetgenio in;  // frees its arrays with delete[] on destruction
   in.firstnumber = 0;
   in.numberofpoints = np;
@@ -95,12 +110,7 @@ TetMesh tetrahedralize_plc(const Plc& plc, const TetgenOptions& options) {
       tetgenio::polygon& poly = facet.polygonlist[p];
       poly.numberofvertices = static_cast<int>(polys[p].size());
       poly.vertexlist = new int[polys[p].size()];
-      for (std::size_t v = 0; v < polys[p].size(); ++v) {
-        if (polys[p][v] < 0 || polys[p][v] >= np)
-          throw std::invalid_argument("tetgen: facet " + std::to_string(f) + " refers to point " +
-                                      std::to_string(polys[p][v]) + " of " + std::to_string(np));
-        poly.vertexlist[v] = polys[p][v];
-      }
+      for (std::size_t v = 0; v < polys[p].size(); ++v) poly.vertexlist[v] = polys[p][v];
     }
   }
 
