@@ -90,6 +90,7 @@ void run(const MeshArgs& args) {
             << "tets: " << m.tet_count() << "\n"
             << "min_dihedral_deg: " << dihedral.min_deg << "\n"
             << "max_dihedral_deg: " << dihedral.max_deg << "\n"
+            << "max_radius_edge_ratio: " << mesh::max_radius_edge_ratio(m) << "\n"
             << "volume_mm3: " << volume << "\n"
             << "reference_volume_mm3: " << reference << " (" << reference_name << ")\n"
             << "volume_relative_error: " << (volume - reference) / reference << "\n";

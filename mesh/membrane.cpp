@@ -6,8 +6,10 @@
 #include <numbers>
 #include <string>
 
+#include "mesh/detail/extrude.hpp"
 #include "mesh/detail/prism.hpp"
 #include "mesh/detail/sizing.hpp"
+#include "mesh/quadratic.hpp"
 #include "mesh/tetgen_mesher.hpp"
 
 namespace beatsim::mesh {
@@ -34,7 +36,11 @@ int membrane_rim_segments(const Scene& scene) {
   return k * std::max(1, static_cast<int>(std::ceil(per_rim_node / h - 1e-9)));
 }
 
-TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d>& tip_centres) {
+int membrane_layers(const Scene& scene) {
+  return std::max(1, static_cast<int>(std::lround(scene.membrane.thickness / detail::target_edge(scene))));
+}
+
+TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d>& tip_centres, int layers) {
   if (scene.kind != SceneKind::membrane) throw SceneError(where(scene) + ": not a membrane scene");
   const MembraneGeometry& g = scene.membrane;
   const double a = g.radius, t = g.thickness;
@@ -135,13 +141,20 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
     tip_polys.push_back(poly);
   }
 
+  // TetGen meshes the slab; its top face (exact dots, rim and tip polygons, sized by -m) is then
+  // swept down through the thickness in equal layers of prisms. Free tets in a slab thinner than
+  // the edge length come out as slivers (min dihedral ~6 deg at the defaults); split prisms keep
+  // the top triangles' quality.
   TetgenOptions opt;
   opt.radius_edge_ratio = scene.mesh.radius_edge_ratio;
   opt.max_volume = detail::regular_tet_volume(h);
-  opt.order = scene.mesh.order;
-  TetMesh mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+  const TetMesh free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+  const int nlayers = layers > 0 ? layers : membrane_layers(scene);
+  detail::Extrusion x =
+      detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
+  TetMesh mesh = scene.mesh.order == 2 ? to_quadratic(x.mesh) : std::move(x.mesh);
 
-  // Node sets, found geometrically so that TetGen's Steiner points are included.
+  // Node sets, found geometrically so that Steiner and mid-edge nodes are included.
   auto& sets = mesh.node_sets;
   for (const char* name : {"top", "bottom", "clamp", "rim", "dots", "indenter"}) sets[name];
   for (int k = 0; k < ntips; ++k) sets["tip" + std::to_string(k)];
@@ -158,8 +171,9 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
         sets["tip" + std::to_string(k)].push_back(v);
   }
   const int step = n / g.rim_nodes;
-  for (int i = 0; i < g.rim_nodes; ++i) sets["rim"].push_back(i * step);  // top ring, angle 0 first
-  for (int d = 0; d < ndots; ++d) sets["dots"].push_back(2 * n + d);      // prism_plc layout
+  const auto top_id = [&x](int plc_id) { return x.top_of[static_cast<std::size_t>(plc_id)]; };
+  for (int i = 0; i < g.rim_nodes; ++i) sets["rim"].push_back(top_id(i * step));  // angle 0 first
+  for (int d = 0; d < ndots; ++d) sets["dots"].push_back(top_id(2 * n + d));      // prism_plc layout
   if (ntips > 0) {
     int nearest = 0;
     for (int k = 1; k < ntips; ++k)

@@ -46,4 +46,24 @@ DihedralRange dihedral_range(const TetMesh& mesh) {
   return r;
 }
 
+double max_radius_edge_ratio(const TetMesh& mesh) {
+  double worst = 0;
+  for (int t = 0; t < mesh.tet_count(); ++t) {
+    const Eigen::Vector3d x0 = mesh.nodes.row(mesh.tets(t, 0));
+    const Eigen::Vector3d a = mesh.nodes.row(mesh.tets(t, 1)).transpose() - x0;
+    const Eigen::Vector3d b = mesh.nodes.row(mesh.tets(t, 2)).transpose() - x0;
+    const Eigen::Vector3d c = mesh.nodes.row(mesh.tets(t, 3)).transpose() - x0;
+    // Circumcentre offset from x0 (Shewchuk, "Lecture notes on Delaunay mesh generation"):
+    // (|a|^2 b x c + |b|^2 c x a + |c|^2 a x b) / (2 a . (b x c)).
+    const double det = 2 * a.dot(b.cross(c));
+    const Eigen::Vector3d centre =
+        (a.squaredNorm() * b.cross(c) + b.squaredNorm() * c.cross(a) + c.squaredNorm() * a.cross(b)) / det;
+    const double shortest =
+        std::sqrt(std::min({a.squaredNorm(), b.squaredNorm(), c.squaredNorm(), (b - a).squaredNorm(),
+                            (c - a).squaredNorm(), (c - b).squaredNorm()}));
+    worst = std::max(worst, centre.norm() / shortest);
+  }
+  return worst;
+}
+
 }  // namespace beatsim::mesh

@@ -20,4 +20,8 @@ struct DihedralRange {
 // Smallest and largest interior dihedral angle over all tets, degrees (corners only).
 DihedralRange dihedral_range(const TetMesh& mesh);
 
+// Largest circumradius / shortest edge over all tets (TetGen's -q measure; 0.612 for the
+// regular tet), corners only.
+double max_radius_edge_ratio(const TetMesh& mesh);
+
 }  // namespace beatsim::mesh
