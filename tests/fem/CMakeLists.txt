@@ -1,3 +1,3 @@
 beatsim_test(NAME fem_unit_tests LABEL unit
-  SOURCES roark_test.cpp
+  SOURCES roark_test.cpp element_test.cpp
   DEPS beatsim::fem)
