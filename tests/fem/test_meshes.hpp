@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -135,7 +136,7 @@ inline mesh::TetMesh disc_mesh(double a, double t, int rings, int layers) {
   for (int k = 1; k <= rings; ++k) {
     const int ni = k == 1 ? 1 : 6 * (k - 1), no = 6 * k;
     const int si = ring_start[static_cast<std::size_t>(k - 1)], so = ring_start[static_cast<std::size_t>(k)];
-    int i = 0, o = 0;
+    int i = ni == 1 ? 1 : 0, o = 0;  // the centre fans out without advancing
     while (i < ni || o < no) {
       const double ai = ni == 1 ? 1e9 : static_cast<double>(i + 1) / ni;
       const double ao = static_cast<double>(o + 1) / no;

@@ -1,0 +1,92 @@
+#include "fem/vision_driven.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace beatsim::fem {
+namespace {
+
+Constraints make_constraints(const std::vector<int>& clamp, const std::vector<int>& tracked) {
+  Constraints bc;
+  bc.clamp(clamp);
+  for (int n : tracked) {
+    if (bc.contains(n))
+      throw std::invalid_argument("vision-driven: tracked node " + std::to_string(n) +
+                                  " is clamped or repeated");
+    bc.prescribe(n, Eigen::Vector3d::Zero());
+  }
+  return bc;
+}
+
+}  // namespace
+
+VisionDrivenSolver::VisionDrivenSolver(const mesh::TetMesh& mesh, const mesh::Material& material,
+                                       const std::vector<int>& clamp, const std::vector<int>& tracked,
+                                       VisionDrivenOptions options)
+    : model_(mesh, material, make_constraints(clamp, tracked)), tracked_(tracked), options_(options) {
+  if (tracked.empty()) throw std::invalid_argument("vision-driven: no tracked nodes");
+  if (!(options.max_displacement > 0) || !(options.max_jump > 0))
+    throw std::invalid_argument("vision-driven: max_displacement and max_jump must be positive");
+  state_ = model_.make_state();
+  for (int n : tracked_) slot_.push_back(model_.constrained_index(n));
+  u_con_.setZero(static_cast<Eigen::Index>(model_.constrained_dofs().size()));
+  u_try_ = u_con_;
+  last_good_.setZero(static_cast<Eigen::Index>(tracked.size()), 3);
+}
+
+const VisionFrame& VisionDrivenSolver::frame(const Eigen::MatrixX3d& d,
+                                             const std::vector<std::uint8_t>& valid) {
+  const auto T = static_cast<Eigen::Index>(tracked_.size());
+  result_.ok = false;
+  result_.held = 0;
+  result_.flag.clear();
+  if (d.rows() != T) {
+    result_.flag = "wrong number of tracked displacements";
+    return result_;
+  }
+  if (!valid.empty() && valid.size() != tracked_.size()) {
+    result_.flag = "wrong number of validity flags";
+    return result_;
+  }
+  u_try_ = u_con_;
+  for (Eigen::Index k = 0; k < T; ++k) {
+    Eigen::Vector3d v = d.row(k).transpose();
+    const bool marked = valid.empty() || valid[static_cast<std::size_t>(k)];
+    if (!marked || !v.allFinite()) {  // hold the last good value
+      v = last_good_.row(k).transpose();
+      ++result_.held;
+      if (marked) {  // claimed valid but not finite: the tracker is broken
+        result_.flag = "non-finite displacement at tracked node " +
+                       std::to_string(tracked_[static_cast<std::size_t>(k)]);
+        return result_;
+      }
+    }
+    if (v.norm() > options_.max_displacement) {
+      result_.flag = "displacement beyond max_displacement at tracked node " +
+                     std::to_string(tracked_[static_cast<std::size_t>(k)]);
+      return result_;
+    }
+    if (have_good_ && (v - last_good_.row(k).transpose()).norm() > options_.max_jump) {
+      result_.flag =
+          "jump beyond max_jump at tracked node " + std::to_string(tracked_[static_cast<std::size_t>(k)]);
+      return result_;
+    }
+    u_try_.segment<3>(3 * slot_[static_cast<std::size_t>(k)]) = v;
+  }
+  try {
+    model_.solve(u_try_, state_);
+  } catch (const std::exception& e) {
+    result_.flag = e.what();
+    return result_;
+  }
+  u_con_ = u_try_;
+  for (Eigen::Index k = 0; k < T; ++k)
+    last_good_.row(k) = u_con_.segment<3>(3 * slot_[static_cast<std::size_t>(k)]).transpose();
+  have_good_ = true;
+  result_.total_force.setZero();
+  for (int n : tracked_) result_.total_force += state_.reaction.segment<3>(3 * n);
+  result_.ok = true;
+  return result_;
+}
+
+}  // namespace beatsim::fem

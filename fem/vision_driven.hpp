@@ -1,0 +1,64 @@
+// fem/vision_driven.hpp
+// The vision-driven driver: the tracked nodes' measured 3-D displacements become Dirichlet
+// conditions (with the clamped set held at zero); one CHOLMOD solve per frame returns the full
+// displacement field and the reaction at every tracked node, the FEM's force estimate (total and
+// per node). Frames with non-finite or absurd input (a displacement beyond a bound, or a jump from
+// the last good frame beyond a bound) are flagged and the last good state is kept; a tracked node
+// marked invalid holds its last good displacement.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fem/model.hpp"
+
+namespace beatsim::fem {
+
+struct VisionDrivenOptions {
+  double max_displacement = 20.0;  // mm, |d| of any tracked node beyond this flags the frame
+  double max_jump = 5.0;           // mm, |d - d_last_good| of any node beyond this flags the frame
+};
+
+struct VisionFrame {
+  bool ok = false;   // false: flagged, the state is the last good one
+  std::string flag;  // why it was flagged (empty when ok)
+  int held = 0;      // invalid nodes that held their last good displacement
+  Eigen::Vector3d total_force = Eigen::Vector3d::Zero();  // N, sum of the tracked nodes' reactions
+};
+
+class VisionDrivenSolver {
+ public:
+  // Factorises once for clamp + tracked (throws like FemModel; std::invalid_argument when a
+  // tracked node is also clamped or repeated).
+  VisionDrivenSolver(const mesh::TetMesh& mesh, const mesh::Material& material, const std::vector<int>& clamp,
+                     const std::vector<int>& tracked, VisionDrivenOptions options = {});
+
+  // One frame: d is #tracked by 3 (mm, in the tracked order given to the constructor), valid
+  // one flag per tracked node (empty = all valid). Allocates nothing on the good path.
+  const VisionFrame& frame(const Eigen::MatrixX3d& d, const std::vector<std::uint8_t>& valid = {});
+
+  const FemModel& model() const { return model_; }
+  const FemState& state() const { return state_; }  // last good state
+  const std::vector<int>& tracked() const { return tracked_; }
+  // Reaction (N) at tracked node k in the last good state: the force that holds it at its
+  // measured displacement.
+  Eigen::Vector3d reaction(int k) const {
+    return state_.reaction.segment<3>(3 * tracked_[static_cast<std::size_t>(k)]);
+  }
+
+ private:
+  FemModel model_;
+  FemState state_;
+  std::vector<int> tracked_;
+  std::vector<int> slot_;  // tracked k -> position among the model's constrained nodes
+  VisionDrivenOptions options_;
+  Eigen::VectorXd u_con_, u_try_;
+  Eigen::MatrixX3d last_good_;
+  bool have_good_ = false;
+  VisionFrame result_;
+};
+
+}  // namespace beatsim::fem

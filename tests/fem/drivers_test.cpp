@@ -1,0 +1,116 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "fem/force_estimator.hpp"
+#include "fem/indenter.hpp"
+#include "fem/surface.hpp"
+#include "fem/vision_driven.hpp"
+#include "tests/fem/test_meshes.hpp"
+
+namespace beatsim::fem {
+namespace {
+
+const mesh::Material kRubber{27.2, 0.45};
+
+mesh::TetMesh disc() { return test::make_quadratic(test::disc_mesh(39, 1.6, 8, 1)); }
+
+TEST(Surface, PressurePatchLoadSumsToTheTotalOverThePatchArea) {
+  const mesh::TetMesh m = disc();
+  double area = 0;
+  const Eigen::VectorXd f = pressure_patch_load(m, m.node_sets.at("top"), {0, 0}, 39, 2.5, {0, 0, -1}, &area);
+  EXPECT_NEAR(area, 0.5 * 48 * 39 * 39 * std::sin(2 * std::numbers::pi / 48),
+              1e-9 * area);  // outer ring polygon
+  double fz = 0;
+  for (int n = 0; n < m.node_count(); ++n) fz += f(3 * n + 2);
+  EXPECT_NEAR(fz, -2.5, 1e-12);
+  EXPECT_THROW(pressure_patch_load(m, m.node_sets.at("top"), {100, 0}, 1, 1, {0, 0, -1}),
+               std::invalid_argument);
+}
+
+TEST(Surface, DisplacementAtInterpolatesAQuadraticField) {
+  const mesh::TetMesh m = test::make_quadratic(test::box_mesh(2, 2, 2));
+  Eigen::VectorXd u(3 * m.node_count());
+  auto field = [](const Eigen::Vector3d& x) { return Eigen::Vector3d(x(0) * x(1), x(2) * x(2), 1 + x(0)); };
+  for (int n = 0; n < m.node_count(); ++n) u.segment<3>(3 * n) = field(m.nodes.row(n).transpose());
+  const Eigen::Vector3d x(0.3, 0.71, 0.45);
+  EXPECT_LT((displacement_at(m, u, x) - field(x)).norm(), 1e-12);
+  EXPECT_THROW(displacement_at(m, u, Eigen::Vector3d(3, 0, 0)), std::invalid_argument);
+}
+
+TEST(Indenter, RigidTipIsStifferThanThePressurePatchAndStifferOffCentre) {
+  const mesh::TetMesh m = disc();
+  const IndenterStiffness c = indenter_stiffness(m, kRubber, {0, 0}, 1.5 * 39 / 8);
+  EXPECT_GT(c.pressure, 0);
+  EXPECT_GT(c.rigid_tip, c.pressure);
+  EXPECT_GT(c.tip_nodes, 1);
+}
+
+// Prescribing the loaded solution at every loaded node reproduces it, and the tracked nodes'
+// reactions are exactly the applied load.
+TEST(VisionDriven, ReproducesALoadedSolutionAndItsForce) {
+  const mesh::TetMesh m = disc();
+  const auto& top = m.node_sets.at("top");
+  const FemModel loaded(m, kRubber, Constraints{}.clamp(m.node_sets.at("clamp")));
+  const Eigen::VectorXd f = pressure_patch_load(m, top, {10, 5}, 6, 3.0, {0, 0, -1});
+  FemState s = loaded.make_state();
+  loaded.solve(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(loaded.constrained_dofs().size())), f, s);
+  std::vector<int> tracked;
+  for (int n = 0; n < m.node_count(); ++n)
+    if (f.segment<3>(3 * n).norm() > 0) tracked.push_back(n);
+  VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked);
+  Eigen::MatrixX3d d(static_cast<Eigen::Index>(tracked.size()), 3);
+  for (std::size_t k = 0; k < tracked.size(); ++k)
+    d.row(static_cast<Eigen::Index>(k)) = s.u.segment<3>(3 * tracked[k]);
+  const VisionFrame& r = vd.frame(d);
+  ASSERT_TRUE(r.ok) << r.flag;
+  EXPECT_LT((vd.state().u - s.u).norm(), 1e-9 * s.u.norm());
+  EXPECT_NEAR(r.total_force.z(), -3.0, 1e-8);
+  EXPECT_NEAR(r.total_force.head<2>().norm(), 0, 1e-8);
+  for (std::size_t k = 0; k < tracked.size(); ++k)
+    EXPECT_LT((vd.reaction(static_cast<int>(k)) - f.segment<3>(3 * tracked[k])).norm(), 1e-8);
+}
+
+TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
+  const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
+  std::vector<int> tracked;
+  for (int n : m.node_sets.at("top"))
+    if (m.nodes.row(n).head<2>().norm() < 20 && tracked.size() < 6) tracked.push_back(n);
+  VisionDrivenOptions opt;
+  opt.max_jump = 1.0;
+  VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked, opt);
+  Eigen::MatrixX3d d = Eigen::MatrixX3d::Zero(6, 3);
+  d.col(2).setConstant(-0.5);
+  ASSERT_TRUE(vd.frame(d).ok);
+  const Eigen::VectorXd good = vd.state().u;
+  const auto seq = vd.state().sequence;
+
+  Eigen::MatrixX3d bad = d;
+  bad(2, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(vd.frame(bad).ok);
+  EXPECT_NE(vd.frame(bad).flag.find("non-finite"), std::string::npos);
+  bad = d;
+  bad(3, 2) = -2.0;  // a 1.5 mm jump
+  EXPECT_FALSE(vd.frame(bad).ok);
+  EXPECT_NE(vd.frame(bad).flag.find("jump"), std::string::npos);
+  EXPECT_EQ(vd.state().u, good);
+  EXPECT_EQ(vd.state().sequence, seq);
+  EXPECT_TRUE(vd.state().u.allFinite());
+
+  // An invalid (lost) node holds its last good value, even when its entry is NaN.
+  bad = d;
+  bad(1, 0) = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::uint8_t> valid(6, 1);
+  valid[1] = 0;
+  const VisionFrame& r = vd.frame(bad, valid);
+  EXPECT_TRUE(r.ok) << r.flag;
+  EXPECT_EQ(r.held, 1);
+  EXPECT_LT((vd.state().u - good).norm(), 1e-12 * good.norm());
+  EXPECT_THROW(VisionDrivenSolver(m, kRubber, m.node_sets.at("clamp"), {m.node_sets.at("clamp")[0]}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace beatsim::fem
