@@ -2,6 +2,9 @@ beatsim_test(NAME fem_unit_tests LABEL unit
   SOURCES roark_test.cpp element_test.cpp condensation_test.cpp drivers_test.cpp
   DEPS beatsim::fem)
 # Finer meshes: the regularised estimator against a finer truth mesh, the Roark validation.
-beatsim_test(NAME fem_integration_tests LABEL integration TIMEOUT 600
-  SOURCES estimator_test.cpp validation_test.cpp
+beatsim_test(NAME fem_integration_tests LABEL integration
+  SOURCES estimator_test.cpp
+  DEPS beatsim::fem beatsim::mesh)
+beatsim_test(NAME fem_slow_tests LABEL slow TIMEOUT 900
+  SOURCES validation_test.cpp
   DEPS beatsim::fem beatsim::mesh)

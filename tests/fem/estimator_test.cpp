@@ -1,75 +1,64 @@
+// The regularised force estimator against synthetic tracks that it did not produce: the truth is
+// a finer TetGen mesh under a uniform pressure patch between dots, with tracking noise; the
+// estimator runs on a coarser mesh of the same membrane, tracking the 31 dots.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <numbers>
 #include <random>
 
 #include "fem/force_estimator.hpp"
-#include "fem/indenter.hpp"
 #include "fem/surface.hpp"
-#include "fem/vision_driven.hpp"
-#include "tests/fem/test_meshes.hpp"
+#include "mesh/membrane.hpp"
+#include "mesh/scene.hpp"
 
 namespace beatsim::fem {
 namespace {
 
-const mesh::Material kRubber{27.2, 0.45};
-
 TEST(ForceEstimator, RecoversForceAndLocationOfAPatchLoadBetweenDotsFromNoisyTracks) {
-  // Truth: a finer disc mesh (other rings) under a 2 N pressure patch at (6, -4); the estimator runs
-  // on a coarser mesh. The dots are nodes present in both: ring nodes at angle 0 / pi.
-  const mesh::TetMesh fine = test::make_quadratic(test::disc_mesh(39, 1.6, 16, 2));
-  const mesh::TetMesh coarse = test::make_quadratic(test::disc_mesh(39, 1.6, 8, 1));
-  auto find = [](const mesh::TetMesh& m, const Eigen::Vector2d& p) {
-    for (int n : m.node_sets.at("top"))
-      if ((m.nodes.row(n).head<2>().transpose() - p).norm() < 1e-9) return n;
-    return -1;
-  };
-  std::vector<Eigen::Vector2d> dots;
-  for (int k = 0; k < 6; ++k)  // rings 2, 4, 6 of the coarse mesh at 6 angles (their vertices)
-    for (int r = 1; r <= 3; ++r) {
-      const double rad = 39.0 * 2 * r / 8, th = k * std::numbers::pi / 3;
-      dots.emplace_back(rad * std::cos(th), rad * std::sin(th));
-    }
-  std::vector<int> tf, tc;
-  for (const auto& p : dots) {
-    tf.push_back(find(fine, p));
-    tc.push_back(find(coarse, p));
-    ASSERT_GE(tf.back(), 0);
-    ASSERT_GE(tc.back(), 0);
-  }
-  const FemModel truth(fine, kRubber, Constraints{}.clamp(fine.node_sets.at("clamp")));
+  mesh::Scene scene = mesh::load_scene("membrane");
+  const Eigen::Vector2d load(6, -4);  // between dots (grid 15 x 10 mm)
+  const mesh::TetMesh fine = mesh::make_membrane_mesh(scene, {load});
+  scene.mesh.edge_length = 4.5;
+  const mesh::TetMesh coarse = mesh::make_membrane_mesh(scene, {Eigen::Vector2d::Zero()});
+  const auto& df = fine.node_sets.at("dots");
+  const auto& dc = coarse.node_sets.at("dots");
+  ASSERT_EQ(df.size(), 31u);
+  ASSERT_EQ(dc.size(), 31u);
+
+  const FemModel truth(fine, scene.material, Constraints{}.clamp(fine.node_sets.at("clamp")));
   FemState s = truth.make_state();
-  const Eigen::Vector2d load(6, -4);
   truth.solve(Eigen::VectorXd::Zero(static_cast<Eigen::Index>(truth.constrained_dofs().size())),
-              pressure_patch_load(fine, fine.node_sets.at("top"), load, 2.5, 2.0, {0, 0, -1}), s);
+              pressure_patch_load(fine, fine.node_sets.at("top"), load, 1.5, 2.0, {0, 0, -1}), s);
   std::mt19937 rng(3);
   std::normal_distribution<double> noise(0, 0.005);  // 5 um tracking noise
-  Eigen::MatrixX3d d(static_cast<Eigen::Index>(dots.size()), 3);
-  for (std::size_t k = 0; k < dots.size(); ++k)
-    for (int i = 0; i < 3; ++i) d(static_cast<Eigen::Index>(k), i) = s.u(3 * tf[k] + i) + noise(rng);
+  Eigen::MatrixX3d d(31, 3);
+  Eigen::MatrixX2d xy(31, 2);
+  for (int k = 0; k < 31; ++k) {
+    for (int i = 0; i < 3; ++i) d(k, i) = s.u(3 * df[static_cast<std::size_t>(k)] + i) + noise(rng);
+    xy.row(k) = fine.nodes.row(df[static_cast<std::size_t>(k)]).head<2>();
+  }
 
-  const FemModel model(coarse, kRubber, Constraints{}.clamp(coarse.node_sets.at("clamp")));
+  const FemModel model(coarse, scene.material, Constraints{}.clamp(coarse.node_sets.at("clamp")));
   std::vector<int> candidates;
   for (int n : coarse.node_sets.at("top"))
     if (coarse.nodes.row(n).head<2>().norm() < 36) candidates.push_back(n);
-  const ForceEstimator est(model, tc, candidates);
+  const ForceEstimator est(model, dc, candidates);
   const ForceEstimate e = est.estimate(d);
   ASSERT_TRUE(e.ok);
-  // The two discretisations differ by a few percent in bending stiffness (h = 4.9 vs 2.4 mm).
+  // The coarse (4.5 mm) mesh is a few percent stiffer in bending than the 3 mm truth mesh.
   EXPECT_NEAR(e.force, 2.0, 0.15);
   EXPECT_LT((e.location - load).norm(), 3.0) << e.location.transpose();
   EXPECT_LT(e.relative_misfit, 0.1);
-  // Roark from the tracks at the located point: same order as the truth (thin plate vs 3-D).
-  Eigen::MatrixX2d xy(static_cast<Eigen::Index>(dots.size()), 2);
-  for (std::size_t k = 0; k < dots.size(); ++k) xy.row(static_cast<Eigen::Index>(k)) = dots[k].transpose();
+  std::cout << "estimate " << e.force << " N at " << e.location.transpose() << ", misfit "
+            << e.relative_misfit << "\n";
+  // Roark at the located point from the most deflected dot: the same order as the truth.
   const double wr = roark_force_from_tracks(xy, d, {}, e.location, Plate{27.2, 0.45, 39, 1.6});
+  std::cout << "roark " << wr << " N\n";
   EXPECT_GT(wr, 1.0);
   EXPECT_LT(wr, 4.0);
-  // Non-finite input of a valid node is refused, an invalid one ignored.
+  // Non-finite input of a valid node is refused; an invalid one is ignored.
   d(0, 0) = std::nan("");
   EXPECT_FALSE(est.estimate(d).ok);
-  std::vector<std::uint8_t> valid(dots.size(), 1);
+  std::vector<std::uint8_t> valid(31, 1);
   valid[0] = 0;
   EXPECT_TRUE(est.estimate(d, valid).ok);
 }

@@ -16,7 +16,7 @@ class RoarkValidation : public ::testing::TestWithParam<double> {};
 TEST_P(RoarkValidation, ConvergedDeflectionAndProfileWithinTwoPercent) {
   mesh::Scene scene = mesh::load_scene("membrane");
   scene.mesh.order = 2;
-  scene.mesh.refine = 1;
+  scene.mesh.refine = 1;  // 1.5 mm edges: 3 mm ones are still 2-3 % too stiff (convergence table)
   const StudyPoint s = indentation_study(scene, GetParam(), 1.6, 1.5);
   std::cout << "p = " << GetParam() << " mm: nodes " << s.nodes << ", centre error " << 100 * s.centre_error
             << " %, profile error " << 100 * s.profile_error << " %, rigid/pressure "
