@@ -1,0 +1,155 @@
+// vision/rig.cpp
+// The rig file contract (vision/rig.hpp) with cv::FileStorage: every key present, no extra key,
+// every shape and value checked, so a bad rig is named at load time, not discovered as a wrong depth.
+#include "vision/rig.hpp"
+
+#include <opencv2/core.hpp>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <set>
+#include <string>
+
+namespace beatsim::vision {
+namespace {
+
+const std::set<std::string>& rig_keys() {
+  static const std::set<std::string> keys{"image_width", "image_height", "K1",  "D1", "K2", "D2", "R",
+                                          "T",           "R_wl",         "t_wl"};
+  return keys;
+}
+
+[[noreturn]] void fail(const std::string& origin, const std::string& key, const std::string& what) {
+  throw RigError(origin + ": key '" + key + "': " + what);
+}
+
+template <typename Derived>
+bool all_finite(const Eigen::MatrixBase<Derived>& m) {
+  return m.allFinite();
+}
+
+void check_rotation(const Eigen::Matrix3d& R, const std::string& origin, const std::string& key) {
+  if (!all_finite(R)) fail(origin, key, "has a non-finite entry");
+  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (ortho > 1e-6)
+    fail(origin, key, "is not a rotation (R^T R differs from I by " + std::to_string(ortho) + ")");
+  const double det = R.determinant();
+  if (std::abs(det - 1.0) > 1e-6)
+    fail(origin, key, "is not a rotation (det " + std::to_string(det) + ", not +1)");
+}
+
+void check_camera(const Camera& cam, const std::string& origin, const std::string& kkey,
+                  const std::string& dkey, int width, int height) {
+  const Eigen::Matrix3d& K = cam.K;
+  if (!all_finite(K)) fail(origin, kkey, "has a non-finite entry");
+  if (!(K(0, 0) > 0) || !(K(1, 1) > 0)) fail(origin, kkey, "focal lengths fx, fy must be positive");
+  if (K(1, 0) != 0 || K(2, 0) != 0 || K(2, 1) != 0 || K(2, 2) != 1)
+    fail(origin, kkey, "must be upper triangular with K(2,2) = 1 (fx s cx; 0 fy cy; 0 0 1)");
+  if (width > 0 && height > 0 &&
+      !(K(0, 2) > -width && K(0, 2) < 2.0 * width && K(1, 2) > -height && K(1, 2) < 2.0 * height))
+    fail(origin, kkey, "principal point lies far outside the image");
+  if (!all_finite(cam.D)) fail(origin, dkey, "has a non-finite entry");
+}
+
+cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const std::string& key, int rows,
+                    int cols) {
+  if (!node.isMap() && !node.isSeq()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    fail(origin, key, std::string("cannot be read as a matrix: ") + e.what());
+  }
+  if (m.empty()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
+  // Distortion and translation may be stored as a row or a column.
+  if (m.rows * m.cols == rows * cols && (rows == 1 || cols == 1)) m = m.reshape(1, rows);
+  if (m.rows != rows || m.cols != cols || m.channels() != 1)
+    fail(origin, key,
+         "must be " + std::to_string(rows) + "x" + std::to_string(cols) + ", got " + std::to_string(m.rows) +
+             "x" + std::to_string(m.cols) + (m.channels() != 1 ? " with several channels" : ""));
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  return d;
+}
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> to_eigen(const cv::Mat& m) {
+  Eigen::Matrix<double, R, C> e;
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) e(i, j) = m.at<double>(i, j);
+  return e;
+}
+
+template <int R, int C>
+cv::Mat to_cv(const Eigen::Matrix<double, R, C>& e) {
+  cv::Mat m(R, C, CV_64F);
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) m.at<double>(i, j) = e(i, j);
+  return m;
+}
+
+int read_int(const cv::FileNode& node, const std::string& origin, const std::string& key) {
+  if (!node.isInt()) fail(origin, key, "must be an integer");
+  return static_cast<int>(node);
+}
+
+}  // namespace
+
+void validate_rig(const StereoRig& rig, const std::string& origin) {
+  if (rig.image_width <= 0) fail(origin, "image_width", "must be positive");
+  if (rig.image_height <= 0) fail(origin, "image_height", "must be positive");
+  check_camera(rig.left, origin, "K1", "D1", rig.image_width, rig.image_height);
+  check_camera(rig.right, origin, "K2", "D2", rig.image_width, rig.image_height);
+  check_rotation(rig.R, origin, "R");
+  if (!all_finite(rig.T)) fail(origin, "T", "has a non-finite entry");
+  if (!(rig.T.norm() > 0)) fail(origin, "T", "baseline is zero: the cameras coincide");
+  check_rotation(rig.R_wl, origin, "R_wl");
+  if (!all_finite(rig.t_wl)) fail(origin, "t_wl", "has a non-finite entry");
+}
+
+StereoRig read_rig(const std::filesystem::path& file) {
+  const std::string origin = file.string();
+  if (!std::filesystem::is_regular_file(file)) throw RigError(origin + ": rig file does not exist");
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(origin, cv::FileStorage::READ))
+      throw RigError(origin + ": cannot open as an OpenCV YAML file");
+  } catch (const cv::Exception& e) {
+    throw RigError(origin + ": not a valid OpenCV YAML file: " + e.what());
+  }
+  const cv::FileNode root = fs.root();
+  if (!root.isMap()) throw RigError(origin + ": top level must be a map of rig keys");
+  for (const auto& key : root.keys())
+    if (!rig_keys().count(key))
+      fail(origin, key, "unknown key (allowed: image_width image_height K1 D1 K2 D2 R T R_wl t_wl)");
+  for (const auto& key : rig_keys())
+    if (root[key].empty() || root[key].isNone()) fail(origin, key, "is missing");
+
+  StereoRig rig;
+  rig.image_width = read_int(root["image_width"], origin, "image_width");
+  rig.image_height = read_int(root["image_height"], origin, "image_height");
+  rig.left.K = to_eigen<3, 3>(read_matrix(root["K1"], origin, "K1", 3, 3));
+  rig.left.D = to_eigen<5, 1>(read_matrix(root["D1"], origin, "D1", 5, 1));
+  rig.right.K = to_eigen<3, 3>(read_matrix(root["K2"], origin, "K2", 3, 3));
+  rig.right.D = to_eigen<5, 1>(read_matrix(root["D2"], origin, "D2", 5, 1));
+  rig.R = to_eigen<3, 3>(read_matrix(root["R"], origin, "R", 3, 3));
+  rig.T = to_eigen<3, 1>(read_matrix(root["T"], origin, "T", 3, 1));
+  rig.R_wl = to_eigen<3, 3>(read_matrix(root["R_wl"], origin, "R_wl", 3, 3));
+  rig.t_wl = to_eigen<3, 1>(read_matrix(root["t_wl"], origin, "t_wl", 3, 1));
+  validate_rig(rig, origin);
+  return rig;
+}
+
+void write_rig(const StereoRig& rig, const std::filesystem::path& file) {
+  validate_rig(rig, file.string());
+  cv::FileStorage fs(file.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
+  if (!fs.isOpened()) throw std::invalid_argument(file.string() + ": cannot write the rig file");
+  fs << "image_width" << rig.image_width << "image_height" << rig.image_height;
+  fs << "K1" << to_cv<3, 3>(rig.left.K) << "D1" << to_cv<5, 1>(rig.left.D).reshape(1, 1);
+  fs << "K2" << to_cv<3, 3>(rig.right.K) << "D2" << to_cv<5, 1>(rig.right.D).reshape(1, 1);
+  fs << "R" << to_cv<3, 3>(rig.R) << "T" << to_cv<3, 1>(rig.T);
+  fs << "R_wl" << to_cv<3, 3>(rig.R_wl) << "t_wl" << to_cv<3, 1>(rig.t_wl);
+  fs.release();
+}
+
+}  // namespace beatsim::vision
