@@ -1,0 +1,303 @@
+// vision/calibrate.cpp
+#include "vision/calibrate.hpp"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <regex>
+
+namespace beatsim::vision {
+namespace {
+
+cv::Mat to_cv(const Eigen::MatrixXd& e) {
+  cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
+  for (int i = 0; i < m.rows; ++i)
+    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+  return m;
+}
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> to_eigen(const cv::Mat& m_in) {
+  cv::Mat m;
+  m_in.convertTo(m, CV_64F);
+  m = m.reshape(1, R);
+  Eigen::Matrix<double, R, C> e;
+  for (int i = 0; i < R; ++i)
+    for (int j = 0; j < C; ++j) e(i, j) = m.at<double>(i, j);
+  return e;
+}
+
+cv::Mat read_gray(const std::string& file) {
+  cv::Mat img = cv::imread(file, cv::IMREAD_GRAYSCALE);
+  if (img.empty())
+    throw CalibrationError(file + ": cannot read the image (missing, unreadable or truncated)");
+  return img;
+}
+
+// RMS reprojection error of one view.
+double view_error(const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& img,
+                  const cv::Mat& rvec, const cv::Mat& tvec, const cv::Mat& K, const cv::Mat& D) {
+  std::vector<cv::Point2f> proj;
+  cv::projectPoints(obj, rvec, tvec, K, D, proj);
+  double sum = 0;
+  for (size_t i = 0; i < img.size(); ++i) {
+    const cv::Point2f d = proj[i] - img[i];
+    sum += static_cast<double>(d.dot(d));
+  }
+  return std::sqrt(sum / static_cast<double>(img.size()));
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+BoardSpec BoardSpec::parse(const std::string& text, double square_mm) {
+  static const std::regex re("(circles)?([0-9]+)x([0-9]+)");
+  std::smatch m;
+  if (!std::regex_match(text, m, re))
+    throw CalibrationError("--board '" + text +
+                           "': expected COLSxROWS (chessboard inner corners, e.g. 9x6) "
+                           "or circlesCOLSxROWS (dot grid, e.g. circles6x6)");
+  BoardSpec b;
+  b.kind = m[1].matched ? Kind::circles : Kind::chessboard;
+  b.pattern = cv::Size(std::stoi(m[2]), std::stoi(m[3]));
+  if (b.pattern.width < 2 || b.pattern.height < 2 || b.pattern.width > 100 || b.pattern.height > 100)
+    throw CalibrationError("--board '" + text + "': each dimension must be between 2 and 100");
+  if (!(square_mm > 0) || !std::isfinite(square_mm))
+    throw CalibrationError("--square " + std::to_string(square_mm) + ": must be a positive length in mm");
+  b.square = square_mm;
+  return b;
+}
+
+std::vector<cv::Point3f> BoardSpec::object_points() const {
+  std::vector<cv::Point3f> pts;
+  for (int r = 0; r < pattern.height; ++r)
+    for (int c = 0; c < pattern.width; ++c)
+      pts.emplace_back(static_cast<float>(c * square), static_cast<float>(r * square), 0.f);
+  return pts;
+}
+
+std::vector<cv::Point2f> detect_board(const cv::Mat& gray, const BoardSpec& board) {
+  std::vector<cv::Point2f> pts;
+  if (board.kind == BoardSpec::Kind::circles) {
+    if (!cv::findCirclesGrid(gray, board.pattern, pts, cv::CALIB_CB_SYMMETRIC_GRID)) pts.clear();
+    return pts;
+  }
+  if (!cv::findChessboardCorners(gray, board.pattern, pts,
+                                 cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE)) {
+    pts.clear();
+    return pts;
+  }
+  cv::cornerSubPix(gray, pts, cv::Size(11, 11), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-4));
+  return pts;
+}
+
+double mean_epipolar_error(const StereoRig& rig, const std::vector<std::vector<cv::Point2f>>& left,
+                           const std::vector<std::vector<cv::Point2f>>& right) {
+  const cv::Mat K1 = to_cv(rig.left.K), K2 = to_cv(rig.right.K);
+  const cv::Mat D1 = to_cv(rig.left.D).reshape(1, 1), D2 = to_cv(rig.right.D).reshape(1, 1);
+  // F = K2^-T [T]x R K1^-1
+  Eigen::Matrix3d Tx;
+  Tx << 0, -rig.T.z(), rig.T.y(), rig.T.z(), 0, -rig.T.x(), -rig.T.y(), rig.T.x(), 0;
+  const Eigen::Matrix3d F = rig.right.K.inverse().transpose() * Tx * rig.R * rig.left.K.inverse();
+  const cv::Mat Fc = to_cv(F);
+  double sum = 0;
+  size_t n = 0;
+  for (size_t v = 0; v < left.size(); ++v) {
+    std::vector<cv::Point2f> l, r;
+    cv::undistortPoints(left[v], l, K1, D1, cv::noArray(), K1);
+    cv::undistortPoints(right[v], r, K2, D2, cv::noArray(), K2);
+    std::vector<cv::Vec3f> lines_r, lines_l;
+    cv::computeCorrespondEpilines(l, 1, Fc, lines_r);
+    cv::computeCorrespondEpilines(r, 2, Fc, lines_l);
+    for (size_t i = 0; i < l.size(); ++i) {
+      sum += static_cast<double>(std::abs(r[i].x * lines_r[i][0] + r[i].y * lines_r[i][1] + lines_r[i][2]) +
+                                 std::abs(l[i].x * lines_l[i][0] + l[i].y * lines_l[i][1] + lines_l[i][2]));
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : 0.0;
+}
+
+CalibrationResult calibrate_stereo(const std::vector<std::string>& left_files,
+                                   const std::vector<std::string>& right_files, const BoardSpec& board,
+                                   const CalibrationOptions& options) {
+  if (left_files.size() != right_files.size())
+    throw CalibrationError("calibration: " + std::to_string(left_files.size()) + " left images but " +
+                           std::to_string(right_files.size()) + " right images; they must pair up");
+  CalibrationResult result;
+  std::vector<std::vector<cv::Point2f>> pts_l, pts_r;
+  std::vector<size_t> view_of;  // index into result.views
+  cv::Size size;
+  for (size_t i = 0; i < left_files.size(); ++i) {
+    ViewReport view{left_files[i], right_files[i]};
+    const cv::Mat l = read_gray(left_files[i]), r = read_gray(right_files[i]);
+    if (size.empty()) size = l.size();
+    if (l.size() != size || r.size() != size)
+      throw CalibrationError(left_files[i] + " / " + right_files[i] +
+                             ": image size differs from the first pair's " + std::to_string(size.width) +
+                             "x" + std::to_string(size.height));
+    auto cl = detect_board(l, board), cr = detect_board(r, board);
+    view.detected = !cl.empty() && !cr.empty();
+    if (options.verbose)
+      std::cerr << "calibrate: view " << i + 1 << "/" << left_files.size()
+                << (view.detected ? " found" : " FAILED") << "\n";
+    if (view.detected) {
+      pts_l.push_back(std::move(cl));
+      pts_r.push_back(std::move(cr));
+      view_of.push_back(result.views.size());
+    }
+    result.views.push_back(view);
+  }
+  const auto too_few = [&](size_t n, const std::string& why) {
+    if (n < static_cast<size_t>(options.min_views))
+      throw CalibrationError("calibration: only " + std::to_string(n) + " valid views " + why +
+                             " (need at least " + std::to_string(options.min_views) + ")");
+  };
+  too_few(pts_l.size(), "with the board found in both images");
+
+  const std::vector<cv::Point3f> obj_one = board.object_points();
+  const auto mono = [&](const std::vector<std::vector<cv::Point2f>>& pts, cv::Mat& K, cv::Mat& D,
+                        std::vector<double>& errs) {
+    std::vector<std::vector<cv::Point3f>> obj(pts.size(), obj_one);
+    std::vector<cv::Mat> rv, tv;
+    K = cv::Mat();
+    D = cv::Mat();
+    const double rms =
+        cv::calibrateCamera(obj, pts, size, K, D, rv, tv, 0,
+                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
+    errs.resize(pts.size());
+    for (size_t v = 0; v < pts.size(); ++v) errs[v] = view_error(obj_one, pts[v], rv[v], tv[v], K, D);
+    return rms;
+  };
+  cv::Mat K1, D1, K2, D2;
+  std::vector<double> el, er;
+  mono(pts_l, K1, D1, el);
+  mono(pts_r, K2, D2, er);
+  // Drop outlier views (either camera), then calibrate again on the rest.
+  const double gate_l = std::max(0.3, options.outlier_factor * median(el));
+  const double gate_r = std::max(0.3, options.outlier_factor * median(er));
+  std::vector<std::vector<cv::Point2f>> keep_l, keep_r;
+  std::vector<size_t> keep_view;
+  for (size_t v = 0; v < pts_l.size(); ++v) {
+    ViewReport& rep = result.views[view_of[v]];
+    rep.error_left = el[v];
+    rep.error_right = er[v];
+    rep.dropped = el[v] > gate_l || er[v] > gate_r;
+    if (!rep.dropped) {
+      keep_l.push_back(pts_l[v]);
+      keep_r.push_back(pts_r[v]);
+      keep_view.push_back(view_of[v]);
+    }
+  }
+  too_few(keep_l.size(), "after dropping outlier views");
+  if (keep_l.size() != pts_l.size()) {
+    result.rms_left = mono(keep_l, K1, D1, el);
+    result.rms_right = mono(keep_r, K2, D2, er);
+    for (size_t v = 0; v < keep_view.size(); ++v) {
+      result.views[keep_view[v]].error_left = el[v];
+      result.views[keep_view[v]].error_right = er[v];
+    }
+  } else {
+    std::vector<double> dummy;
+    result.rms_left = mono(keep_l, K1, D1, dummy);
+    result.rms_right = mono(keep_r, K2, D2, dummy);
+  }
+  // Stereo: start from the mono intrinsics and refine everything jointly.
+  std::vector<std::vector<cv::Point3f>> obj(keep_l.size(), obj_one);
+  cv::Mat R, T, E, F;
+  result.rms_stereo = cv::stereoCalibrate(
+      obj, keep_l, keep_r, K1, D1, K2, D2, size, R, T, E, F, cv::CALIB_USE_INTRINSIC_GUESS,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-10));
+  StereoRig& rig = result.rig;
+  rig.image_width = size.width;
+  rig.image_height = size.height;
+  rig.left.K = to_eigen<3, 3>(K1);
+  rig.left.D = to_eigen<5, 1>(D1);
+  rig.right.K = to_eigen<3, 3>(K2);
+  rig.right.D = to_eigen<5, 1>(D2);
+  rig.R = to_eigen<3, 3>(R);
+  rig.T = to_eigen<3, 1>(T);
+  validate_rig(rig, "calibration result");
+  result.views_used = static_cast<int>(keep_l.size());
+  result.epipolar_mean = mean_epipolar_error(rig, keep_l, keep_r);
+  return result;
+}
+
+void set_world_from_board(StereoRig& rig, const std::string& left_file, const std::string& right_file,
+                          const BoardSpec& board) {
+  const cv::Mat l = read_gray(left_file), r = read_gray(right_file);
+  if (l.cols != rig.image_width || l.rows != rig.image_height || r.size() != l.size())
+    throw CalibrationError(left_file + ": world-frame image size disagrees with the rig");
+  const auto pl = detect_board(l, board), pr = detect_board(r, board);
+  if (pl.empty() || pr.empty())
+    throw CalibrationError(left_file + " / " + right_file +
+                           ": the world-frame board was not found in both images");
+  const auto obj = board.object_points();
+  // Pose from the left view, then refined over both views jointly by Gauss-Newton on the stereo
+  // reprojection error (numeric Jacobian; 6 unknowns).
+  cv::Mat rvec, tvec;
+  cv::solvePnP(obj, pl, to_cv(rig.left.K), to_cv(rig.left.D).reshape(1, 1), rvec, tvec, false,
+               cv::SOLVEPNP_ITERATIVE);
+  Eigen::Matrix<double, 6, 1> p;
+  for (int i = 0; i < 3; ++i) p(i) = rvec.at<double>(i), p(3 + i) = tvec.at<double>(i);
+  const cv::Mat K1 = to_cv(rig.left.K), D1 = to_cv(rig.left.D).reshape(1, 1);
+  const cv::Mat K2 = to_cv(rig.right.K), D2 = to_cv(rig.right.D).reshape(1, 1);
+  const auto residual = [&](const Eigen::Matrix<double, 6, 1>& q) {
+    const cv::Mat rv = (cv::Mat_<double>(3, 1) << q(0), q(1), q(2));
+    const cv::Mat tv = (cv::Mat_<double>(3, 1) << q(3), q(4), q(5));
+    cv::Mat Rb;
+    cv::Rodrigues(rv, Rb);
+    const cv::Mat Rr = to_cv(rig.R) * Rb, tr = to_cv(rig.R) * tv + to_cv(rig.T);
+    cv::Mat rvr;
+    cv::Rodrigues(Rr, rvr);
+    std::vector<cv::Point2f> a, b;
+    cv::projectPoints(obj, rv, tv, K1, D1, a);
+    cv::projectPoints(obj, rvr, tr, K2, D2, b);
+    Eigen::VectorXd res(4 * static_cast<long>(obj.size()));
+    for (size_t i = 0; i < obj.size(); ++i) {
+      const long k = 4 * static_cast<long>(i);
+      res(k) = a[i].x - pl[i].x, res(k + 1) = a[i].y - pl[i].y;
+      res(k + 2) = b[i].x - pr[i].x, res(k + 3) = b[i].y - pr[i].y;
+    }
+    return res;
+  };
+  for (int it = 0; it < 10; ++it) {
+    const Eigen::VectorXd r0 = residual(p);
+    Eigen::MatrixXd J(r0.size(), 6);
+    for (int j = 0; j < 6; ++j) {
+      Eigen::Matrix<double, 6, 1> q = p;
+      const double h = j < 3 ? 1e-6 : 1e-4;
+      q(j) += h;
+      J.col(j) = (residual(q) - r0) / h;
+    }
+    const Eigen::Matrix<double, 6, 1> step = (J.transpose() * J).ldlt().solve(-J.transpose() * r0);
+    p += step;
+    if (step.norm() < 1e-10) break;
+  }
+  cv::Mat Rb;
+  const cv::Mat rv_final = (cv::Mat_<double>(3, 1) << p(0), p(1), p(2));
+  cv::Rodrigues(rv_final, Rb);
+  const Eigen::Matrix3d R_lb = to_eigen<3, 3>(Rb);  // left from board
+  const Eigen::Vector3d t_lb = p.tail<3>();
+  // World = board frame turned so z points towards the cameras (OpenCV boards have z into the
+  // board), origin at the board centre.
+  const Eigen::Matrix3d flip = Eigen::Vector3d(1, -1, -1).asDiagonal();
+  const Eigen::Vector3d centre((board.pattern.width - 1) * board.square / 2,
+                               (board.pattern.height - 1) * board.square / 2, 0);
+  // X_b = R_lb^T (X_l - t_lb);  X_w = flip (X_b - centre)
+  rig.R_wl = flip * R_lb.transpose();
+  rig.t_wl = -flip * (R_lb.transpose() * t_lb + centre);
+  validate_rig(rig, "world frame from " + left_file);
+}
+
+}  // namespace beatsim::vision
