@@ -20,29 +20,80 @@ void require(bool ok, const std::string& field, const std::string& problem) {
 
 bool finite_nonneg(double v) { return std::isfinite(v) && v >= 0; }
 
-// Newton on F(u, v, s) = P(u, v) - o - s d = 0 with a forward-difference Jacobian
-// [P_u P_v -d]. Returns false when it does not converge (the ray then sees the background).
-bool intersect(const TwinSurface& surface, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-               Eigen::Vector2d& uv, double& s, Eigen::Vector3d& P, Eigen::Vector3d& normal) {
-  constexpr double h = 1e-4;  // mm
-  for (int it = 0; it < 12; ++it) {
-    P = surface.position(uv);
-    const Eigen::Vector3d Pu = (surface.position(uv + Eigen::Vector2d(h, 0)) - P) / h;
-    const Eigen::Vector3d Pv = (surface.position(uv + Eigen::Vector2d(0, h)) - P) / h;
-    Eigen::Matrix3d J;
-    J << Pu, Pv, -d;
-    const Eigen::Vector3d F = P - o - s * d;
-    const Eigen::Vector3d step = J.partialPivLu().solve(-F);
-    if (!step.allFinite()) return false;
-    uv += step.head<2>();
-    s += step(2);
-    if (step.norm() < 1e-6) {
-      normal = Pu.cross(Pv);
-      return s > 0 && std::isfinite(s) && normal.squaredNorm() > 0;
-    }
+// Solves P(u, v) = o + s d for one ray after another along a row of samples. Neighbouring
+// samples are 0.1 mm apart on the surface, so the previous solution is an excellent start and
+// the previous Jacobian [P_u P_v -d] stays valid: chord steps (one surface evaluation each)
+// converge in two or three; a fresh forward-difference Jacobian (full Newton) is taken every few
+// samples and whenever the chord steps stall (dot edges do not matter: albedo is not geometry,
+// but the clamped rim is a kink of the field).
+class RaySolver {
+ public:
+  explicit RaySolver(const TwinSurface& surface) : surface_(surface) {}
+  void reset() { warm_ = false; }
+
+  // True with the material point uv, the world point P and a (non-unit) normal on a hit.
+  bool solve(const Eigen::Vector3d& o, const Eigen::Vector3d& d, Eigen::Vector2d& uv, Eigen::Vector3d& P,
+             Eigen::Vector3d& normal) {
+    if (warm_ && ++age_ < 8 && chord(o, d)) return finish(uv, P, normal);
+    if (warm_ && newton(o, d)) return finish(uv, P, normal);
+    warm_ = surface_.initial_guess(o, d, uv_, s_) && newton(o, d);
+    return warm_ && finish(uv, P, normal);
   }
-  return false;
-}
+
+ private:
+  bool finish(Eigen::Vector2d& uv, Eigen::Vector3d& P, Eigen::Vector3d& normal) const {
+    uv = uv_;
+    P = P_;
+    normal = Pu_.cross(Pv_);
+    return s_ > 0 && normal.squaredNorm() > 0;
+  }
+  bool chord(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    // The cached Jacobian was built for the previous ray; only its last column changes.
+    Eigen::Matrix3d J;
+    J << Pu_, Pv_, -d;
+    const Eigen::Matrix3d Jinv = J.inverse();
+    for (int it = 0; it < 5; ++it) {
+      P_ = surface_.position(uv_);
+      const Eigen::Vector3d step = -(Jinv * (P_ - o - s_ * d));
+      if (!step.allFinite()) return false;
+      uv_ += step.head<2>();
+      s_ += step(2);
+      if (step.squaredNorm() < kTol * kTol) {
+        P_ = o + s_ * d;  // on the ray, within kTol of the surface
+        return true;
+      }
+    }
+    return false;
+  }
+  bool newton(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    constexpr double h = 1e-4;  // mm
+    age_ = 0;
+    for (int it = 0; it < 12; ++it) {
+      P_ = surface_.position(uv_);
+      Pu_ = (surface_.position(uv_ + Eigen::Vector2d(h, 0)) - P_) / h;
+      Pv_ = (surface_.position(uv_ + Eigen::Vector2d(0, h)) - P_) / h;
+      Eigen::Matrix3d J;
+      J << Pu_, Pv_, -d;
+      const Eigen::Vector3d step = J.partialPivLu().solve(-(P_ - o - s_ * d));
+      if (!step.allFinite()) return false;
+      uv_ += step.head<2>();
+      s_ += step(2);
+      if (step.squaredNorm() < kTol * kTol) {
+        P_ = o + s_ * d;
+        return std::isfinite(s_);
+      }
+    }
+    return false;
+  }
+
+  static constexpr double kTol = 1e-6;  // mm
+  const TwinSurface& surface_;
+  bool warm_ = false;
+  int age_ = 0;
+  Eigen::Vector2d uv_ = Eigen::Vector2d::Zero();
+  double s_ = 0;
+  Eigen::Vector3d P_, Pu_, Pv_;
+};
 
 }  // namespace
 
@@ -118,24 +169,18 @@ cv::Mat TwinRenderer::radiance(const TwinSurface& surface, bool right_camera) co
   cv::parallel_for_(cv::Range(0, H), [&](const cv::Range& rows) {
     for (int j = rows.start; j < rows.end; ++j) {
       float* out = fine.ptr<float>(j);
-      bool warm = false;
+      RaySolver solver(surface);
       Eigen::Vector2d uv;
-      double s = 0;
       for (int i = 0; i < W; ++i) {
         const Eigen::Vector3f& rf = view.rays[static_cast<std::size_t>(j) * W + i];
         out[i] = static_cast<float>(bg);
         if (!rf.allFinite()) {
-          warm = false;
+          solver.reset();
           continue;
         }
         const Eigen::Vector3d d = rf.cast<double>();
         Eigen::Vector3d P, normal;
-        bool hit = false;
-        if (warm) hit = intersect(surface, view.centre, d, uv, s, P, normal);
-        if (!hit && surface.initial_guess(view.centre, d, uv, s))
-          hit = intersect(surface, view.centre, d, uv, s, P, normal);
-        warm = hit;
-        if (!hit) continue;
+        if (!solver.solve(view.centre, d, uv, P, normal)) continue;
         // Lambert under a point light, the normal turned to face the camera.
         normal.normalize();
         if (normal.dot(view.centre - P) < 0) normal = -normal;

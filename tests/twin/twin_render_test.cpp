@@ -50,6 +50,8 @@ TEST(TwinRender, DotCentroidsLandOnTheirProjectedCentres) {
       }
     }
     const double rms = std::sqrt(sum2 / 62);
+    std::printf("%s membrane: dot centroid vs projected centre: rms %.4f px, worst %.4f px\n",
+                deformed ? "deformed" : "flat", rms, worst);
     EXPECT_LT(worst, 0.1) << (deformed ? "deformed" : "flat");
     EXPECT_LT(rms, 0.05) << (deformed ? "deformed" : "flat");
     if (deformed) {
