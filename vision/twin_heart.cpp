@@ -53,12 +53,12 @@ HeartTexture::HeartTexture(const HeartPatchShape& shape, std::uint64_t seed) : s
     return cv::Point(static_cast<int>(std::lround((p.x() + shape.length / 2 + 10) / texel_ * 16)),
                      static_cast<int>(std::lround((p.y() + shape.width / 2 + 10) / texel_ * 16)));
   };
-  const std::function<void(Eigen::Vector2d, double, double, int)> vessel =
-      [&](Eigen::Vector2d p, double heading, double width_mm, int depth) {
+  const std::function<void(Eigen::Vector2d, double, double, int, double)> vessel =
+      [&](Eigen::Vector2d p, double heading, double width_mm, int depth, double wander) {
         const double step = 0.5;  // mm
         double turn = 0;
         for (int i = 0; i < 220; ++i) {
-          turn = 0.9 * turn + 0.03 * u(g);
+          turn = 0.9 * turn + wander * u(g);
           heading += turn;
           const Eigen::Vector2d q = p + step * Eigen::Vector2d(std::cos(heading), std::sin(heading));
           const int thick = std::max(1, static_cast<int>(std::lround(width_mm / texel_)));
@@ -66,15 +66,15 @@ HeartTexture::HeartTexture(const HeartPatchShape& shape, std::uint64_t seed) : s
           p = q;
           if (std::abs(p.x()) > shape.length / 2 + 8 || std::abs(p.y()) > shape.width / 2 + 8) return;
           if (depth < 2 && i % 60 == 30 && u(g) > -0.2)
-            vessel(p, heading + (u(g) > 0 ? 0.7 : -0.7), 0.65 * width_mm, depth + 1);
+            vessel(p, heading + (u(g) > 0 ? 0.7 : -0.7), 0.65 * width_mm, depth + 1, 0.03);
           width_mm = std::max(0.4, width_mm * 0.997);
         }
       };
   // One trunk through the centre (the feature the trajectory experiment tracks), then others.
-  vessel(Eigen::Vector2d(-shape.length / 2 - 5, -3), 0.1, 1.6, 0);
+  vessel(Eigen::Vector2d(-shape.length / 2 - 5, -0.08 * (shape.length / 2 + 5) - 2), 0.08, 1.6, 0, 0.002);
   for (int k = 0; k < 7; ++k)
     vessel(Eigen::Vector2d(shape.length / 2 * u(g), shape.width / 2 * u(g)), std::numbers::pi * u(g),
-           0.8 + 0.6 * std::abs(u(g)), 1);
+           0.8 + 0.6 * std::abs(u(g)), 1, 0.03);
   cv::Mat mask;
   vessels.convertTo(mask, CV_32F, 1.0 / 255);
   cv::GaussianBlur(mask, mask, cv::Size(0, 0), 0.15 / texel_);
@@ -124,7 +124,12 @@ bool HeartSurface::initial_guess(const Eigen::Vector3d& o, const Eigen::Vector3d
   return true;
 }
 
-float HeartSurface::albedo(const Eigen::Vector2d& uv) const { return tex_->albedo(uv); }
+float HeartSurface::albedo(const Eigen::Vector2d& uv) const {
+  const HeartPatchShape& sh = tex_->shape();
+  const double q = 1 - std::pow(2 * uv.x() / sh.length, 2) - std::pow(2 * uv.y() / sh.width, 2);
+  // Off the patch: a dark drape (the foam texture dimmed), so the patch outline is visible.
+  return q > 0 ? tex_->albedo(uv) : 0.3f * tex_->albedo(uv);
+}
 
 double PaperTrajectory::omega() const {
   require(std::isfinite(amplitude) && amplitude > 0, "trajectory amplitude", "must be positive (mm)");
