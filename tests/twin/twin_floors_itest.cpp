@@ -1,0 +1,119 @@
+// Issue 4's accuracy floors on the digital twin (640 x 480, cameras about 250 mm away), with the
+// vision module's estimators: calibration from rendered chessboards, and triangulated dots from
+// rendered membranes. The twin's ground truth comes from its own ray caster and a field the
+// estimators never see.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <numbers>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/support/test_support.hpp"
+#include "tests/twin/twin_test_util.hpp"
+#include "vision/calibrate.hpp"
+#include "vision/rectify.hpp"
+#include "vision/triangulate.hpp"
+#include "vision/twin.hpp"
+#include "vision/twin_camera.hpp"
+#include "vision/twin_chessboard.hpp"
+#include "vision/twin_membrane.hpp"
+#include "vision/twin_rig.hpp"
+
+namespace beatsim::vision {
+namespace {
+
+double rotation_error_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a * b.transpose()).angle() * 180 / std::numbers::pi;
+}
+
+TEST(TwinFloors, CalibrationRecoversTheRig) {
+  const StereoRig truth = make_twin_rig({});
+  const TwinRenderer renderer(truth, Imaging{});  // 3x3 samples, blur 0.5 px, noise 1 grey level
+  TwinChessboard board;
+  board.square = 10;
+  const auto poses = chessboard_poses(truth, board, 16, 2026);
+  const auto dir = test::scratch_dir("twin_calibration");
+  std::vector<std::string> left, right;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const StereoImages img = renderer.render(ChessboardSurface(poses[k]), k, jittered_lighting(0.05, k),
+                                             jittered_lighting(0.05, k));
+    left.push_back((dir / ("left_" + std::to_string(k) + ".png")).string());
+    right.push_back((dir / ("right_" + std::to_string(k) + ".png")).string());
+    ASSERT_TRUE(cv::imwrite(left.back(), img.left) && cv::imwrite(right.back(), img.right));
+  }
+  const CalibrationResult cal = calibrate_stereo(left, right, BoardSpec::parse("9x6", board.square));
+  const StereoRig& est = cal.rig;
+  const double fl = est.left.K(0, 0) / truth.left.K(0, 0) - 1,
+               fly = est.left.K(1, 1) / truth.left.K(1, 1) - 1;
+  const double fr = est.right.K(0, 0) / truth.right.K(0, 0) - 1,
+               fry = est.right.K(1, 1) / truth.right.K(1, 1) - 1;
+  const double db = est.baseline() - truth.baseline();
+  const double dR = rotation_error_deg(est.R, truth.R);
+  std::printf(
+      "calibration on the twin (%d views): focal errors left %+.4f%% %+.4f%%, right %+.4f%% %+.4f%%; "
+      "baseline "
+      "%+.4f mm; rotation %.4f deg; stereo rms %.3f px; epipolar %.3f px\n",
+      cal.views_used, 100 * fl, 100 * fly, 100 * fr, 100 * fry, db, dR, cal.rms_stereo, cal.epipolar_mean);
+  for (double e : {fl, fly, fr, fry}) EXPECT_LT(std::abs(e), 0.002);
+  EXPECT_LT(std::abs(db), 0.2);
+  EXPECT_LT(dR, 0.1);
+  EXPECT_GE(cal.views_used, 12);
+}
+
+// A reference field unrelated to any estimator: an off-centre dome with a small in-plane slide,
+// zero at the clamped rim.
+DisplacementField dome(double a, double depth, Eigen::Vector2d c) {
+  return [=](double x, double y) {
+    const double q = 1 - (x * x + y * y) / (a * a);
+    const double bump = std::exp(-((x - c.x()) * (x - c.x()) + (y - c.y()) * (y - c.y())) / 400);
+    return Eigen::Vector3d(-0.02 * x * q, -0.02 * y * q, -depth * q * q * bump);
+  };
+}
+
+// Dots detected by an independent intensity centroid (tests/twin/twin_test_util.hpp) seeded at
+// the true projections, mapped to rectified coordinates and triangulated by vision's code.
+TEST(TwinFloors, TriangulatedDotsMeetTheDotFloors) {
+  const StereoRig rig = make_twin_rig({});
+  const TwinRenderer renderer(rig, Imaging{});
+  const Rectifier rect(rig);
+  TwinMembrane m;
+  m.dots = test::paper_dots();
+  std::vector<Eigen::Vector3d> rest_est, rest_true;
+  double sum3 = 0, sumd = 0;
+  int n3 = 0, nd = 0;
+  for (double depth : {0.0, 1.0, 2.5, 5.0}) {
+    m.displacement = depth == 0 ? DisplacementField{} : dome(m.radius, depth, Eigen::Vector2d(6, -4));
+    const MembraneSurface surface(m);
+    const StereoImages img = renderer.render(surface, static_cast<std::uint64_t>(depth * 10) + 1,
+                                             jittered_lighting(0.05, 3), jittered_lighting(0.05, 3));
+    const auto truth = surface.dot_positions();
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      const PointTruth t = observe(rig, truth[k]);
+      const Eigen::Vector2d l = test::dark_centroid(img.left, t.left, 9.5);
+      const Eigen::Vector2d r = test::dark_centroid(img.right, t.right, 9.5);
+      const Triangulated X =
+          triangulate(rect, rect.to_rectified(Side::left, l), rect.to_rectified(Side::right, r));
+      ASSERT_TRUE(X.valid);
+      sum3 += (X.world - truth[k]).squaredNorm();
+      ++n3;
+      if (depth == 0) {
+        rest_est.push_back(X.world);
+        rest_true.push_back(truth[k]);
+      } else {
+        sumd += ((X.world - rest_est[k]) - (truth[k] - rest_true[k])).squaredNorm();
+        ++nd;
+      }
+    }
+  }
+  const double rms3 = std::sqrt(sum3 / n3), rmsd = std::sqrt(sumd / nd);
+  std::printf(
+      "dots on the twin (true rig, centroid + vision triangulation): 3-D rms %.4f mm over %d, "
+      "displacement-from-rest rms %.4f mm over %d\n",
+      rms3, n3, rmsd, nd);
+  EXPECT_LT(rms3, 0.1);
+  EXPECT_LT(rmsd, 0.05);
+}
+
+}  // namespace
+}  // namespace beatsim::vision
