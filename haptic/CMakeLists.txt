@@ -1,5 +1,5 @@
 # haptic depends on fem for its LocalModel value only (DESIGN.md).
-add_library(beatsim_haptic INTERFACE)
-add_library(beatsim::haptic ALIAS beatsim_haptic)
-target_include_directories(beatsim_haptic INTERFACE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(beatsim_haptic INTERFACE beatsim::fem Threads::Threads)
+beatsim_module(haptic
+  SOURCES scripted_device.cpp simulated_phantom.cpp surface.cpp collision.cpp collision_paper.cpp
+          contact_model.cpp force_renderer.cpp safety.cpp pipeline.cpp servo_loop.cpp
+  PUBLIC_DEPS beatsim::fem Eigen3::Eigen Threads::Threads)

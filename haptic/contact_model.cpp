@@ -1,0 +1,62 @@
+#include "haptic/contact_model.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+
+namespace beatsim::haptic {
+
+bool prepare_contact_model(ContactModel& m) {
+  m.valid = false;
+  const fem::LocalModel& l = m.local;
+  if (l.count < 0 || l.count > fem::LocalModel::kMaxNodes) return false;
+  const int n = 3 * l.count;
+  m.local_slot.assign(m.surface.positions.size(), -1);
+  for (int i = 0; i < l.count; ++i) {
+    int v = -1;
+    for (int j = 0; j < static_cast<int>(m.surface.node_ids.size()); ++j)
+      if (m.surface.node_ids[j] == l.nodes[i]) v = j;
+    if (v < 0) return false;
+    m.local_slot[v] = i;
+  }
+  for (const auto& p : m.surface.positions)
+    if (!p.allFinite()) return false;
+  if (!std::isfinite(m.time)) return false;
+  m.compliance.setZero();
+  if (n == 0) {
+    m.valid = true;
+    return true;
+  }
+  using Block = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, fem::LocalModel::kMaxDofs,
+                              fem::LocalModel::kMaxDofs>;
+  const Block K = l.stiffness.topLeftCorner(n, n);
+  if (!K.allFinite() || !l.u0.head(n).allFinite() || !l.f0.head(n).allFinite()) return false;
+  const double scale = K.cwiseAbs().maxCoeff();
+  if (!(scale > 0) || (K - K.transpose()).cwiseAbs().maxCoeff() > 1e-9 * scale) return false;
+  Eigen::LLT<Block> llt(K);
+  if (llt.info() != Eigen::Success) return false;
+  const Block C = llt.solve(Block::Identity(n, n));
+  if (!C.allFinite()) return false;
+  m.compliance.topLeftCorner(n, n) = 0.5 * (C + C.transpose());
+  m.valid = true;
+  return true;
+}
+
+PointLaw point_law(const ContactModel& m, int face, const Eigen::Vector3d& w) {
+  PointLaw law;
+  const Eigen::Vector3i& t = m.surface.triangles[face];
+  for (int a = 0; a < 3; ++a) {
+    law.point += w[a] * m.surface.positions[t[a]];
+    const int sa = m.local_slot[t[a]];
+    if (sa < 0) continue;
+    ++law.covered;
+    law.source += w[a] * m.local.f0.segment<3>(3 * sa);
+    for (int b = 0; b < 3; ++b) {
+      const int sb = m.local_slot[t[b]];
+      if (sb >= 0) law.compliance += w[a] * w[b] * m.compliance.block<3, 3>(3 * sa, 3 * sb);
+    }
+  }
+  return law;
+}
+
+}  // namespace beatsim::haptic
