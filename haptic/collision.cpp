@@ -1,5 +1,7 @@
 #include "haptic/collision.hpp"
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 namespace beatsim::haptic {
