@@ -31,8 +31,10 @@ bool prepare_contact_model(ContactModel& model);
 
 // The contact law at one point of the surface, barycentric weights w in face f, from the nodal
 // Norton model by virtual work: a point force F loads the nodes with w_i F, the point moves by
-// sum_i w_i du_i, so its compliance is W^T C W; its source is the interpolated nodal force
-// W^T f_c0 (the paper's step 4). Vertices outside c are held (zero compliance, no source).
+// sum_i w_i du_i, so its compliance is W^T C W. Its source is the point force whose distribution
+// W F best matches the nodal forces, F0 = W^T f_c0 / W^T W (the paper's step 4 interpolates the
+// nodal forces; this normalisation makes a load the solve distributed come back exactly, and at a
+// node it is that node's force). Vertices outside c are held (zero compliance, no source).
 struct PointLaw {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();       // the surface point at the solve, mm
   Eigen::Matrix3d compliance = Eigen::Matrix3d::Zero();  // mm/N
