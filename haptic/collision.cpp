@@ -42,8 +42,8 @@ void GodObject::walk(const Surface& s, const Eigen::Vector3d& x) {
   }
   const Eigen::Vector3i& t = s.triangles[f];
   contact_.triangle = f;
-  contact_.proxy = closest_point_on_triangle(x, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]],
-                                             contact_.bary);
+  contact_.proxy =
+      closest_point_on_triangle(x, s.positions[t[0]], s.positions[t[1]], s.positions[t[2]], contact_.bary);
   contact_.normal = face_normal(s, f);
 }
 

@@ -11,8 +11,9 @@
 
 namespace beatsim::haptic {
 
-PaperContact paper_collision(std::span<const Eigen::Vector3d> nodes, std::span<const Eigen::Vector3d> nodal_forces,
-                             const Eigen::Vector3d& x, double eps) {
+PaperContact paper_collision(std::span<const Eigen::Vector3d> nodes,
+                             std::span<const Eigen::Vector3d> nodal_forces, const Eigen::Vector3d& x,
+                             double eps) {
   if (nodes.size() < 3) throw std::invalid_argument("paper collision: needs at least 3 nodes");
   if (!nodal_forces.empty() && nodal_forces.size() != nodes.size())
     throw std::invalid_argument("paper collision: one nodal force per node expected");

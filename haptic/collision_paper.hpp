@@ -26,7 +26,8 @@ struct PaperContact {
 
 // nodes: the surface nodes (mm); nodal_forces: one per node (N), or empty for geometry only;
 // eps: tolerance on the angle sum, rad. No allocation.
-PaperContact paper_collision(std::span<const Eigen::Vector3d> nodes, std::span<const Eigen::Vector3d> nodal_forces,
-                             const Eigen::Vector3d& stylus, double eps);
+PaperContact paper_collision(std::span<const Eigen::Vector3d> nodes,
+                             std::span<const Eigen::Vector3d> nodal_forces, const Eigen::Vector3d& stylus,
+                             double eps);
 
 }  // namespace beatsim::haptic

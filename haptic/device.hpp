@@ -14,11 +14,11 @@
 namespace beatsim::haptic {
 
 struct DeviceLimits {
-  Eigen::AlignedBox3d workspace;     // reachable stylus positions, world frame, mm
-  double peak_force = 0;             // N, short bursts
-  double continuous_force = 0;       // N, sustained (thermal limit of the motors)
-  double max_stiffness = 0;          // N/mm, largest virtual stiffness rendered stably at 1 kHz
-  double position_resolution = 0;    // mm, nominal encoder resolution at the stylus tip
+  Eigen::AlignedBox3d workspace;   // reachable stylus positions, world frame, mm
+  double peak_force = 0;           // N, short bursts
+  double continuous_force = 0;     // N, sustained (thermal limit of the motors)
+  double max_stiffness = 0;        // N/mm, largest virtual stiffness rendered stably at 1 kHz
+  double position_resolution = 0;  // mm, nominal encoder resolution at the stylus tip
 };
 
 struct DeviceState {

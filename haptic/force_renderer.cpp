@@ -24,7 +24,8 @@ void ForceRenderer::refresh(const ContactModel& next, const Contact& contact, do
   point_offset_.setZero();
   source_offset_.setZero();
   refresh_time_ = t;
-  if (!captured_ || !next.valid || !contact.active || contact.triangle >= next.surface.triangle_count()) return;
+  if (!captured_ || !next.valid || !contact.active || contact.triangle >= next.surface.triangle_count())
+    return;
   const PointLaw after = point_law(next, contact.triangle, contact.bary);
   point_offset_ = before_.point - after.point;
   source_offset_ = before_.source - after.source;

@@ -26,7 +26,7 @@ struct RenderConfig {
 };
 
 struct RenderOutput {
-  Eigen::Vector3d device_force = Eigen::Vector3d::Zero();  // N, on the stylus
+  Eigen::Vector3d device_force = Eigen::Vector3d::Zero();   // N, on the stylus
   Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // p (blended), mm
   bool contact = false;
 };

@@ -54,9 +54,9 @@ class LatestValue {
   static constexpr std::uint32_t kFresh = 4;
   static constexpr std::uint32_t kIndex = 3;
   std::array<T, 3> buffers_{};
-  std::uint32_t back_ = 0;                 // owned by the producer
+  std::uint32_t back_ = 0;                            // owned by the producer
   alignas(64) std::atomic<std::uint32_t> middle_{1};  // index | kFresh
-  alignas(64) std::uint32_t front_ = 2;   // owned by the consumer
+  alignas(64) std::uint32_t front_ = 2;               // owned by the consumer
   std::uint64_t published_ = 0;
 };
 

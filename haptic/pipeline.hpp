@@ -17,15 +17,15 @@ namespace beatsim::haptic {
 
 // One tick's record (the per-tick log and the CSV of `beatsim session`).
 struct HapticSample {
-  double time = 0;                                       // s, session clock at the tick's deadline
-  Eigen::Vector3d stylus = Eigen::Vector3d::Zero();      // mm
-  Eigen::Vector3d proxy = Eigen::Vector3d::Zero();       // mm
-  Eigen::Vector3d force = Eigen::Vector3d::Zero();       // N sent to the device
-  Eigen::Vector3d requested = Eigen::Vector3d::Zero();   // N from the renderer, before safety
-  double depth = 0;                                      // mm behind the surface
-  double model_age = 0;                                  // s
-  double lateness_us = 0;                                // start minus deadline
-  double compute_us = 0;                                 // read -> write
+  double time = 0;                                      // s, session clock at the tick's deadline
+  Eigen::Vector3d stylus = Eigen::Vector3d::Zero();     // mm
+  Eigen::Vector3d proxy = Eigen::Vector3d::Zero();      // mm
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();      // N sent to the device
+  Eigen::Vector3d requested = Eigen::Vector3d::Zero();  // N from the renderer, before safety
+  double depth = 0;                                     // mm behind the surface
+  double model_age = 0;                                 // s
+  double lateness_us = 0;                               // start minus deadline
+  double compute_us = 0;                                // read -> write
   std::uint64_t model_sequence = 0;
   int triangle = -1;
   bool contact = false;

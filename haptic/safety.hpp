@@ -17,19 +17,19 @@
 namespace beatsim::haptic {
 
 struct SafetyConfig {
-  double ramp_in_time = 0.5;        // s, 0 -> full force at start and after a watchdog trip
-  double watchdog_timeout = 0.2;    // s, model age that trips the watchdog
-  double watchdog_ramp_time = 0.04; // s, full -> zero force after a trip (within the 50 ms asked)
-  double rate_limit = 500;          // N/s, largest change of the force vector
-  double thermal_time = 2.0;        // s, time constant of the mean square force
+  double ramp_in_time = 0.5;         // s, 0 -> full force at start and after a watchdog trip
+  double watchdog_timeout = 0.2;     // s, model age that trips the watchdog
+  double watchdog_ramp_time = 0.04;  // s, full -> zero force after a trip (within the 50 ms asked)
+  double rate_limit = 500;           // N/s, largest change of the force vector
+  double thermal_time = 2.0;         // s, time constant of the mean square force
 };
 
 struct SafetyStatus {
-  double gain = 0;               // current ramp gain in [0, 1]
-  bool watchdog = false;         // tripped now
-  bool clamped = false;          // magnitude or rate limited this tick
-  std::uint64_t nonfinite = 0;   // non-finite requests replaced so far
-  std::uint64_t trips = 0;       // watchdog trips so far
+  double gain = 0;              // current ramp gain in [0, 1]
+  bool watchdog = false;        // tripped now
+  bool clamped = false;         // magnitude or rate limited this tick
+  std::uint64_t nonfinite = 0;  // non-finite requests replaced so far
+  std::uint64_t trips = 0;      // watchdog trips so far
 };
 
 class SafetyFilter {

@@ -67,8 +67,8 @@ Trajectory load_trajectory_csv(const std::filesystem::path& file) {
     const auto& s = *samples;
     if (t <= s.front().first) return s.front().second;
     if (t >= s.back().first) return s.back().second;
-    const auto it = std::upper_bound(s.begin(), s.end(), t,
-                                     [](double a, const auto& b) { return a < b.first; });
+    const auto it =
+        std::upper_bound(s.begin(), s.end(), t, [](double a, const auto& b) { return a < b.first; });
     const auto& [t1, p1] = *it;
     const auto& [t0, p0] = *(it - 1);
     const double a = (t - t0) / (t1 - t0);

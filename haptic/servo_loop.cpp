@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
@@ -65,13 +66,17 @@ ServoLoop::ServoLoop(Device& device, HapticPipeline& pipeline, LatestValue<Conta
 }
 
 void ServoLoop::run(double duration, const std::atomic<bool>* stop) {
-  scheduling_ = "SCHED_OTHER (real-time not requested)";
+  // A fixed buffer, not a string: run() allocates nothing.
+  std::snprintf(scheduling_.data(), scheduling_.size(), "SCHED_OTHER (real-time not requested)");
   if (config_.realtime) {
     sched_param param{};
     param.sched_priority = config_.priority;
     const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    scheduling_ = err == 0 ? "SCHED_FIFO " + std::to_string(config_.priority)
-                           : std::string("SCHED_OTHER (SCHED_FIFO not permitted: ") + std::strerror(err) + ")";
+    if (err == 0)
+      std::snprintf(scheduling_.data(), scheduling_.size(), "SCHED_FIFO %d", config_.priority);
+    else
+      std::snprintf(scheduling_.data(), scheduling_.size(),
+                    "SCHED_OTHER (SCHED_FIFO not permitted: errno %d)", err);
   }
   const double period = 1 / config_.rate;
   const double epoch = config_.epoch > 0 ? config_.epoch : monotonic_seconds();
@@ -143,7 +148,7 @@ TimingStats ServoLoop::stats() const {
   st.log_dropped = ring_.dropped();
   st.watchdog_trips = pipeline_.safety().status().trips;
   st.nonfinite = pipeline_.safety().status().nonfinite;
-  st.scheduling = scheduling_;
+  st.scheduling = scheduling_.data();
   return st;
 }
 

@@ -24,12 +24,12 @@ namespace beatsim::haptic {
 double monotonic_seconds();
 
 struct ServoConfig {
-  double rate = 1000;          // Hz
-  double spin_time = 50e-6;    // s, spin before each deadline instead of sleeping
-  bool realtime = true;        // try SCHED_FIFO
-  int priority = 80;           // SCHED_FIFO priority when realtime
+  double rate = 1000;                  // Hz
+  double spin_time = 50e-6;            // s, spin before each deadline instead of sleeping
+  bool realtime = true;                // try SCHED_FIFO
+  int priority = 80;                   // SCHED_FIFO priority when realtime
   std::size_t log_capacity = 1 << 14;  // ticks held in the ring between drains
-  double epoch = 0;            // s on CLOCK_MONOTONIC that is session time 0 (0: at run())
+  double epoch = 0;                    // s on CLOCK_MONOTONIC that is session time 0 (0: at run())
 };
 
 struct TimingStats {
@@ -37,16 +37,16 @@ struct TimingStats {
   std::uint64_t ticks_late = 0;    // started more than 0.2 ms off their deadline
   std::uint64_t ticks_missed = 0;  // period since the previous tick over 2 ms
   double compute_us_p50 = 0, compute_us_p99 = 0, compute_us_p999 = 0, compute_us_max = 0;
-  double lateness_us_p999 = 0;     // of |start - deadline|
+  double lateness_us_p999 = 0;  // of |start - deadline|
   double lateness_us_max = 0;
   double period_us_max = 0;
-  double within_fraction = 0;      // ticks started within +-0.2 ms
+  double within_fraction = 0;  // ticks started within +-0.2 ms
   double force_max_N = 0;
   std::uint64_t model_refreshes = 0;
   std::uint64_t log_dropped = 0;
   std::uint64_t watchdog_trips = 0;
   std::uint64_t nonfinite = 0;
-  std::string scheduling;          // "SCHED_FIFO 80" or why not
+  std::string scheduling;  // "SCHED_FIFO 80" or why not
 };
 
 class ServoLoop {
@@ -72,7 +72,7 @@ class ServoLoop {
   std::atomic<std::uint64_t> ticks_{0};
   std::uint64_t late_ = 0, missed_ = 0, refreshes_ = 0;
   double compute_max_ = 0, late_max_ = 0, period_max_ = 0, force_max_ = 0;
-  std::string scheduling_ = "not run";
+  std::array<char, 96> scheduling_{"not run"};
 };
 
 }  // namespace beatsim::haptic

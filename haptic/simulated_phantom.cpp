@@ -40,8 +40,8 @@ void SimulatedPhantom::write_force(const Eigen::Vector3d& commanded) {
   const Eigen::Vector3d target = target_(time_ + period_);
   const Eigen::Vector3d target_velocity = (target - previous_target_) / period_;
   previous_target_ = target;
-  const Eigen::Vector3d hand = parameters_.hand_stiffness * (target - x_) +
-                               parameters_.hand_damping * (target_velocity - v_);
+  const Eigen::Vector3d hand =
+      parameters_.hand_stiffness * (target - x_) + parameters_.hand_damping * (target_velocity - v_);
   const Eigen::Vector3d total = force + hand - parameters_.damping * v_;
   // N / kg = m/s^2 = 1e3 mm/s^2. Semi-implicit (symplectic) Euler.
   v_ += (1e3 / parameters_.mass) * period_ * total;

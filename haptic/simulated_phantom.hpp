@@ -17,10 +17,10 @@
 namespace beatsim::haptic {
 
 struct PhantomParameters {
-  double mass = 0.075;               // kg, apparent tip mass (data sheet: < 75 g)
-  double damping = 0.002;            // N s/mm, device damping
-  double hand_stiffness = 0.4;       // N/mm, grip stiffness of a relaxed hand
-  double hand_damping = 0.004;       // N s/mm
+  double mass = 0.075;          // kg, apparent tip mass (data sheet: < 75 g)
+  double damping = 0.002;       // N s/mm, device damping
+  double hand_stiffness = 0.4;  // N/mm, grip stiffness of a relaxed hand
+  double hand_damping = 0.004;  // N s/mm
   DeviceLimits limits = phantom_premium_15a_limits();
 };
 

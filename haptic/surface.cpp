@@ -22,7 +22,9 @@ Eigen::Vector3i cell_of(const Surface& s, const Eigen::Vector3d& x) {
   return c;
 }
 
-int cell_index(const Surface& s, int i, int j, int k) { return (k * s.grid_dims[1] + j) * s.grid_dims[0] + i; }
+int cell_index(const Surface& s, int i, int j, int k) {
+  return (k * s.grid_dims[1] + j) * s.grid_dims[0] + i;
+}
 
 void build_grid(Surface& s) {
   Eigen::AlignedBox3d box;

@@ -46,7 +46,7 @@ struct SurfacePoint {
   Eigen::Vector3d bary = Eigen::Vector3d::Zero();  // barycentric weights of point in triangle
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit face normal
-  double signed_distance = 0;                      // (x - point) . normal
+  double signed_distance = 0;                         // (x - point) . normal
 };
 
 // Closest point of one triangle to x (Ericson, Real-Time Collision Detection, 5.1.5), with its

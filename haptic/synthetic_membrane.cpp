@@ -50,7 +50,8 @@ RimMotion beating_rim(double radius) {
 SyntheticMembrane::SyntheticMembrane(SyntheticMembraneConfig config, RimMotion rim)
     : config_(config), motion_(std::move(rim)) {
   if (!(config.radius > 0) || config.rings < 2 || config.rings > 60 || !(config.centre_stiffness > 0))
-    throw std::invalid_argument("synthetic membrane: radius and centre stiffness must be > 0, rings in [2, 60]");
+    throw std::invalid_argument(
+        "synthetic membrane: radius and centre stiffness must be > 0, rings in [2, 60]");
   if (config.contact_nodes < 3 || config.contact_nodes > fem::LocalModel::kMaxNodes)
     throw std::invalid_argument("synthetic membrane: contact_nodes must lie in [3, " +
                                 std::to_string(fem::LocalModel::kMaxNodes) + "]");
@@ -150,7 +151,8 @@ std::vector<int> SyntheticMembrane::contact_set(const Eigen::Vector3d& point, in
 void SyntheticMembrane::local_model(const std::vector<int>& c, const std::vector<Eigen::Vector3d>& u,
                                     const std::vector<Eigen::Vector3d>& loads, fem::LocalModel& out) const {
   const int m = static_cast<int>(c.size()), nf = static_cast<int>(free_.size());
-  if (m > fem::LocalModel::kMaxNodes) throw std::invalid_argument("synthetic membrane: contact set too large");
+  if (m > fem::LocalModel::kMaxNodes)
+    throw std::invalid_argument("synthetic membrane: contact set too large");
   // The scalar compliance of the free vertices restricted to c; K = T L (x) I3 keeps x, y, z apart.
   Eigen::MatrixXd E = Eigen::MatrixXd::Zero(nf, m);
   for (int i = 0; i < m; ++i) {
@@ -189,7 +191,8 @@ Eigen::VectorXd SyntheticMembrane::forces_with_prescribed(double t, const std::v
     }
   Eigen::MatrixXd prescribed = Eigen::MatrixXd::Zero(n, 3);
   for (int r : rim_) prescribed.row(r) = motion_(rest_.positions[r], t).transpose();
-  for (int i = 0; i < static_cast<int>(c.size()); ++i) prescribed.row(c[i]) = u_c.segment<3>(3 * i).transpose();
+  for (int i = 0; i < static_cast<int>(c.size()); ++i)
+    prescribed.row(c[i]) = u_c.segment<3>(3 * i).transpose();
   std::vector<Eigen::Triplet<double>> trip;
   const int no = static_cast<int>(others.size());
   Eigen::MatrixXd rhs(no, 3);
@@ -219,8 +222,9 @@ Eigen::VectorXd SyntheticMembrane::forces_with_prescribed(double t, const std::v
 void SyntheticMembrane::refresh(double t, const ContactFeedback& feedback, std::uint64_t sequence,
                                 ContactModel& out) {
   std::fill(loads_.begin(), loads_.end(), Eigen::Vector3d::Zero());
-  const bool touching = feedback.contact && feedback.triangle >= 0 && feedback.triangle < rest_.triangle_count() &&
-                        feedback.force_on_tissue.allFinite() && feedback.bary.allFinite();
+  const bool touching = feedback.contact && feedback.triangle >= 0 &&
+                        feedback.triangle < rest_.triangle_count() && feedback.force_on_tissue.allFinite() &&
+                        feedback.bary.allFinite();
   if (touching)
     for (int k = 0; k < 3; ++k) {
       const int v = rest_.triangles[feedback.triangle][k];

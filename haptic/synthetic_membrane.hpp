@@ -68,8 +68,8 @@ class SyntheticMembrane {
   RimMotion motion_;
   Surface rest_;
   std::vector<int> rim_;
-  std::vector<int> free_index_;  // vertex -> index among free vertices, -1 on the rim
-  std::vector<int> free_;        // free vertices
+  std::vector<int> free_index_;    // vertex -> index among free vertices, -1 on the rim
+  std::vector<int> free_;          // free vertices
   Eigen::SparseMatrix<double> L_;  // scalar cotangent Laplacian times tension, #V by #V
   Eigen::SparseMatrix<double> L_ff_, L_fr_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;

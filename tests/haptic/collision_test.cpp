@@ -14,9 +14,8 @@ namespace beatsim::haptic {
 namespace {
 
 TEST(Surface, GridClosestPointMatchesBruteForceOnABump) {
-  const Surface s = test::grid_surface(16, 12, 2.5, [](double x, double y) {
-    return 6 * std::exp(-(x * x + y * y) / 60.0);
-  });
+  const Surface s = test::grid_surface(
+      16, 12, 2.5, [](double x, double y) { return 6 * std::exp(-(x * x + y * y) / 60.0); });
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-25, 25), Z(-5, 12);
   for (int trial = 0; trial < 300; ++trial) {

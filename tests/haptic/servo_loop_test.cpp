@@ -1,0 +1,255 @@
+// The real-time loop (short runs, robust properties only: zero allocations, counts, safety) and
+// the coupled stability of the simulated PHANToM on the membrane (deterministic, simulated time).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "fem/roark.hpp"
+#include "haptic/latest_value.hpp"
+#include "haptic/pipeline.hpp"
+#include "haptic/scripted_device.hpp"
+#include "haptic/servo_loop.hpp"
+#include "haptic/simulated_phantom.hpp"
+#include "haptic/synthetic_membrane.hpp"
+
+// Counts heap allocations made by threads that set t_counting.
+namespace {
+thread_local bool t_counting = false;
+std::atomic<std::uint64_t> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace beatsim::haptic {
+namespace {
+
+double roark_centre_stiffness() {
+  const fem::Plate plate{27.2, 0.45, 39.0, 1.6};
+  return fem::roark_force_from_deflection(1.0, 0.0, plate);
+}
+
+SyntheticMembrane membrane(RimMotion rim = [](const Eigen::Vector3d&, double) {
+  return Eigen::Vector3d::Zero();
+}) {
+  return SyntheticMembrane({.centre_stiffness = roark_centre_stiffness()}, std::move(rim));
+}
+
+TEST(SyntheticMembrane, LocalModelEqualsAFullResolveAtEveryRefresh) {
+  SyntheticMembrane m = membrane(beating_rim(39));
+  ContactFeedback fb;
+  fb.stylus = {3, 2, 1};
+  ContactModel cm;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N(0, 0.5);
+  double worst = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double t = k / 30.0;
+    m.refresh(t, fb, k + 1, cm);
+    ASSERT_TRUE(prepare_contact_model(cm));
+    // Loads as the refresh saw them: the previous contact force on its face.
+    std::vector<Eigen::Vector3d> loads(m.rest_surface().positions.size(), Eigen::Vector3d::Zero());
+    if (fb.contact)
+      for (int a = 0; a < 3; ++a) {
+        const int v = m.rest_surface().triangles[fb.triangle][a];
+        if (m.is_free(v)) loads[v] = fb.bary[a] * fb.force_on_tissue;
+      }
+    std::vector<int> c;
+    for (int i = 0; i < cm.local.count; ++i) c.push_back(cm.local.nodes[i]);
+    const int n = 3 * cm.local.count;
+    fem::LocalModel::Vector u = cm.local.u0, f;
+    for (int i = 0; i < n; ++i) u[i] += N(rng);
+    cm.local.force(u, f);
+    const Eigen::VectorXd ref = m.forces_with_prescribed(t, loads, c, u.head(n));
+    worst = std::max(worst, (f.head(n) - ref).norm() / ref.norm());
+    // Next refresh: a contact with a force, on a face near the stylus.
+    fb.contact = true;
+    fb.triangle = closest_point(cm.surface, fb.stylus, 1e9).triangle;
+    fb.bary = Eigen::Vector3d(0.2, 0.5, 0.3);
+    fb.force_on_tissue = Eigen::Vector3d(0.05 * k, 0, -0.3 - 0.1 * k);
+  }
+  std::printf("local model vs full re-solve: worst relative error %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+// The coupled multirate system in simulated time: phantom + hand, 1 kHz pipeline, 30 Hz
+// refresh of the membrane with the contact load (as the session does, without threads).
+struct PressRun {
+  double work = 0;        // N mm done by the device on the stylus
+  double hold_std = 0;    // mm, stylus z spread over the last 0.5 s of the hold
+  double hold_force = 0;  // N, mean |force| in that window
+  double peak_force = 0;
+  bool ended_free = false;
+};
+
+PressRun press_and_release(double coupling, double device_damping) {
+  SyntheticMembrane m = membrane();
+  const double period = 1e-3;
+  auto target = [](double t) {
+    const double z = t < 1 ? 5 - 9 * t : (t < 3 ? -4 : (t < 4 ? -4 + 9 * (t - 3) : 5));
+    return Eigen::Vector3d(4, 3, z);
+  };
+  PhantomParameters pp;
+  pp.damping = device_damping;
+  SimulatedPhantom dev(target, period, pp);
+  dev.open();
+  PipelineConfig pc;
+  pc.render.coupling_stiffness = coupling;
+  pc.safety.ramp_in_time = 0.05;
+  DeviceLimits limits = dev.limits();
+  limits.max_stiffness = 1e9;  // the test sets the coupling itself
+  HapticPipeline p(limits, pc, period);
+  ContactModel models[2];
+  int cur = 0;
+  m.refresh(0, p.feedback(), 1, models[cur]);
+  EXPECT_TRUE(prepare_contact_model(models[cur]));
+  PressRun r;
+  std::vector<double> z;
+  double fsum = 0;
+  DeviceState st;
+  for (int i = 0; i < 5000; ++i) {
+    const double t = i * period;
+    if (i > 0 && i % 33 == 0) {
+      const int next = 1 - cur;
+      m.refresh(t, p.feedback(), static_cast<std::uint64_t>(i), models[next]);
+      EXPECT_TRUE(prepare_contact_model(models[next]));
+      p.capture(&models[cur]);
+      p.refresh(models[next], t);
+      cur = next;
+    }
+    dev.read(st);
+    const HapticSample s = p.step(t, st.position, &models[cur]);
+    dev.write_force(s.force);
+    r.peak_force = std::max(r.peak_force, s.force.norm());
+    if (t >= 2.5 && t < 3) {
+      z.push_back(dev.true_position().z());
+      fsum += s.force.norm();
+    }
+  }
+  double mean = 0;
+  for (double v : z) mean += v / static_cast<double>(z.size());
+  for (double v : z) r.hold_std += (v - mean) * (v - mean) / static_cast<double>(z.size());
+  r.hold_std = std::sqrt(r.hold_std);
+  r.hold_force = fsum / static_cast<double>(z.size());
+  r.work = dev.device_work();
+  r.ended_free = !p.contact().active;
+  return r;
+}
+
+TEST(Stability, PhantomPressingTheMembraneIsStableAndPassive) {
+  const PressRun r = press_and_release(3.5, 0.002);
+  std::printf("press/release: device work %.4f mJ, hold spread %.4f mm, hold force %.3f N, peak %.3f N\n",
+              r.work, r.hold_std, r.hold_force, r.peak_force);
+  EXPECT_TRUE(r.ended_free);
+  EXPECT_GT(r.hold_force, 0.3);  // it really pressed
+  EXPECT_LT(r.hold_std, 0.02);   // no sustained oscillation while holding
+  // Over a closed press-release cycle a passive rendering does no net work on the stylus.
+  EXPECT_LT(r.work, 0.05);
+}
+
+TEST(Stability, TheEnergyMeasureDetectsAnActiveRendering) {
+  // Control: a coupling far above the device's stable stiffness, no device damping. The same
+  // measures must flag it (this is why the renderer clamps k_c to the device limit).
+  const PressRun r = press_and_release(40, 0.0);
+  std::printf("unstable control: device work %.4f mJ, hold spread %.4f mm\n", r.work, r.hold_std);
+  EXPECT_TRUE(r.hold_std > 0.02 || r.work > 0.05);
+}
+
+TEST(ServoLoop, RealTimeRunAllocatesNothingAndCountsTicks) {
+  SyntheticMembrane m = membrane(beating_rim(39));
+  const Surface& s = m.rest_surface();
+  ContactModel initial;
+  m.refresh(0, ContactFeedback{}, 1, initial);
+  ASSERT_TRUE(prepare_contact_model(initial));
+  LatestValue<ContactModel> models(initial);
+  LatestValue<ContactFeedback> feedback;
+  models.publish(initial);
+  ScriptedDevice dev([](double t) { return Eigen::Vector3d(2, 1, 3 - 4 * std::min(t, 1.0)); }, 1e-3,
+                     phantom_premium_15a_limits(), 4000);
+  HapticPipeline p(dev.limits(), {}, 1e-3);
+  ServoConfig sc;
+  sc.log_capacity = 4096;
+  sc.epoch = monotonic_seconds();
+  ServoLoop loop(dev, p, models, sc, &feedback);
+  std::atomic<bool> stop{false};
+  std::thread producer([&] {  // the 30 Hz solve, publishing while the loop runs
+    std::uint64_t seq = 2;
+    while (!stop) {
+      ContactModel& back = models.back();
+      const double t = monotonic_seconds() - sc.epoch;
+      m.refresh(t, feedback.take() ? feedback.current() : feedback.current(), seq++, back);
+      if (prepare_contact_model(back)) models.publish();
+      std::this_thread::sleep_for(std::chrono::milliseconds(33));
+    }
+  });
+  (void)s;
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every buffer sized
+  g_allocations = 0;
+  t_counting = true;
+  loop.run(1.5);
+  t_counting = false;
+  stop = true;
+  producer.join();
+  const TimingStats st = loop.stats();
+  std::printf("1.5 s loop: %llu ticks, late %llu, missed %llu, compute p50 %.1f us p99.9 %.1f us, %s\n",
+              static_cast<unsigned long long>(st.ticks_total), static_cast<unsigned long long>(st.ticks_late),
+              static_cast<unsigned long long>(st.ticks_missed), st.compute_us_p50, st.compute_us_p999,
+              st.scheduling.c_str());
+  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_EQ(st.ticks_total, 1500u);
+  EXPECT_GT(st.model_refreshes, 10u);
+  std::size_t logged = 0;
+  bool contact = false;
+  loop.log().drain([&](const HapticSample& x) {
+    ++logged;
+    contact |= x.contact;
+    EXPECT_TRUE(x.force.allFinite());
+    EXPECT_LE(x.force.norm(), dev.limits().peak_force + 1e-12);
+  });
+  EXPECT_EQ(logged, 1500u);
+  EXPECT_TRUE(contact);
+  EXPECT_EQ(dev.forces().size(), 1501u);  // every tick, and the final zero
+}
+
+TEST(ServoLoop, WatchdogZeroesTheForceWhenUpdatesStop) {
+  SyntheticMembrane m = membrane();
+  ContactModel initial;
+  m.refresh(0, ContactFeedback{}, 1, initial);
+  ASSERT_TRUE(prepare_contact_model(initial));
+  LatestValue<ContactModel> models(initial);
+  ServoConfig sc;
+  sc.epoch = monotonic_seconds();
+  models.publish(initial);  // stamped t = 0, never refreshed: stale after 0.2 s
+  ScriptedDevice dev([](double) { return Eigen::Vector3d(0, 0, -2); }, 1e-3);
+  PipelineConfig pc;
+  pc.safety.ramp_in_time = 0.05;
+  HapticPipeline p(dev.limits(), pc, 1e-3);
+  ServoLoop loop(dev, p, models, sc);
+  loop.run(0.6);
+  double before = 0;
+  std::vector<std::pair<double, double>> f;
+  loop.log().drain([&](const HapticSample& x) { f.emplace_back(x.time, x.force.norm()); });
+  for (const auto& [t, v] : f)
+    if (t > 0.12 && t < 0.19) before = std::max(before, v);
+  EXPECT_GT(before, 0.3);
+  for (const auto& [t, v] : f)
+    if (t > 0.2 + 0.05 + 0.002) {
+      EXPECT_EQ(v, 0) << "t = " << t;
+    }
+  EXPECT_EQ(loop.stats().watchdog_trips, 1u);
+}
+
+}  // namespace
+}  // namespace beatsim::haptic
