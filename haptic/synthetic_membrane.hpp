@@ -17,6 +17,7 @@
 
 #include "fem/local_model.hpp"
 #include "haptic/contact_model.hpp"
+#include "haptic/model_stage.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/surface.hpp"
 
@@ -36,7 +37,7 @@ struct SyntheticMembraneConfig {
   int contact_nodes = 7;          // |c| of the local model, <= fem::LocalModel::kMaxNodes
 };
 
-class SyntheticMembrane {
+class SyntheticMembrane final : public ModelStage {
  public:
   SyntheticMembrane(SyntheticMembraneConfig config, RimMotion rim);
 
@@ -61,7 +62,10 @@ class SyntheticMembrane {
 
   // One refresh of a session: loads from the haptic feedback, full solve, local model at the
   // contact (or under the stylus), deformed surface. Returns the filled model (not yet prepared).
-  void refresh(double t, const ContactFeedback& feedback, std::uint64_t sequence, ContactModel& out);
+  void refresh(double t, const ContactFeedback& feedback, std::uint64_t sequence, ContactModel& out) override;
+  std::string name() const override {
+    return "synthetic membrane (stand-in for fem: cotangent membrane, Roark-scaled)";
+  }
 
  private:
   SyntheticMembraneConfig config_;

@@ -1,0 +1,113 @@
+// beatsim session: vision, model and the 1 kHz haptic loop together, headless, with a per-tick
+// log and a timing summary.
+#include <iostream>
+#include <memory>
+
+#include "apps/command.hpp"
+#include "fem/roark.hpp"
+#include "haptic/scripted_device.hpp"
+#include "haptic/session.hpp"
+#include "haptic/simulated_phantom.hpp"
+#include "haptic/synthetic_membrane.hpp"
+#include "mesh/scene.hpp"
+
+namespace beatsim::app {
+namespace {
+
+struct SessionArgs {
+  SceneArgs scene;
+  std::string device = "phantom-sim";
+  double duration = 10;
+  std::string log;
+  std::string summary;
+  double coupling = 3.0;
+  std::string dropout;
+  bool no_realtime = false;
+};
+
+void run(const SessionArgs& args) {
+  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
+  if (scene.kind != mesh::SceneKind::membrane)
+    throw std::invalid_argument(scene.source.string() +
+                                ": session runs the membrane only until the fem model is merged");
+  const double period = 1 / scene.rates.haptic;
+  std::unique_ptr<haptic::Device> device;
+  if (args.device == "phantom-sim") {
+    device = std::make_unique<haptic::SimulatedPhantom>(haptic::press_cycle(4, 3), period);
+  } else if (args.device.rfind("scripted:", 0) == 0) {
+    const std::string file = args.device.substr(9);
+    device = std::make_unique<haptic::ScriptedDevice>(
+        haptic::load_trajectory_csv(file), period, haptic::phantom_premium_15a_limits(),
+        static_cast<std::size_t>(args.duration * scene.rates.haptic) + 16);
+  } else {
+    throw std::invalid_argument("--device '" + args.device + "': expected phantom-sim or scripted:FILE");
+  }
+  const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
+                         scene.membrane.thickness};
+  haptic::SyntheticMembrane model({.radius = scene.membrane.radius,
+                                   .centre_stiffness = fem::roark_force_from_deflection(1.0, 0.0, plate)},
+                                  haptic::beating_rim(scene.membrane.radius));
+  haptic::SessionConfig cfg;
+  cfg.duration = args.duration;
+  cfg.camera_rate = scene.rates.camera;
+  cfg.fem_rate = scene.rates.fem;
+  cfg.servo.rate = scene.rates.haptic;
+  cfg.servo.realtime = !args.no_realtime;
+  cfg.servo.log_capacity = 1 << 15;
+  cfg.pipeline.render.coupling_stiffness = args.coupling;
+  cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
+  cfg.log = args.log;
+  if (!args.dropout.empty()) {
+    const auto colon = args.dropout.find(':');
+    if (colon == std::string::npos)
+      throw std::invalid_argument("--vision-dropout '" + args.dropout + "': expected START:LENGTH in s");
+    cfg.dropout_start = parse_range(args.dropout.substr(0, colon), "--vision-dropout")[0];
+    cfg.dropout_length = parse_range(args.dropout.substr(colon + 1), "--vision-dropout")[0];
+    if (!(cfg.dropout_length > 0))
+      throw std::invalid_argument("--vision-dropout '" + args.dropout + "': LENGTH must be > 0");
+  }
+  std::cerr << "session: " << device->name() << ", model: " << model.name()
+            << "; vision stand-in (twin/vision not merged): frames at " << cfg.camera_rate
+            << " Hz, boundary motion scripted\n";
+  const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr);
+  if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
+  const auto& t = s.timing;
+  std::cout << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " ("
+            << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
+            << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "
+            << t.force_max_N << " N, " << s.solves << " solves (" << s.solve_ms_mean << " ms mean), "
+            << t.scheduling << "\n";
+}
+
+const Command command(60, [](CLI::App& root) {
+  auto args = std::make_shared<SessionArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "session",
+      "Run vision, the model at the FEM rate and the haptic loop at 1 kHz together, headless.\n"
+      "Threads: vision at the camera rate, model at the FEM rate (Norton-equivalent local model of the\n"
+      "contact nodes), haptics at the scene's haptic rate with SCHED_FIFO when permitted. Writes a\n"
+      "per-tick CSV (time, stylus, proxy, contact, force N, model age s, timing) and a JSON summary\n"
+      "(ticks_total, ticks_late: > 0.2 ms off deadline, ticks_missed: period > 2 ms, compute_us_p50,\n"
+      "compute_us_p999, force_max_N). Until the fem/vision branches are merged the model is a\n"
+      "Roark-scaled membrane stand-in and the boundary moves by a scripted beat.\n"
+      "Devices: phantom-sim (simulated PHANToM 1.5A, a hand pressing and sliding every 4 s) or\n"
+      "scripted:FILE (CSV t_s,x_mm,y_mm,z_mm).\n"
+      "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
+      "--summary summary.json");
+  add_scene_options(*cmd, args->scene);
+  cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
+  cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
+  cmd->add_option("--log", args->log, "Per-tick CSV output file");
+  cmd->add_option("--summary", args->summary, "Timing summary JSON output file");
+  cmd->add_option("--coupling", args->coupling,
+                  "Virtual coupling stiffness, N/mm (clamped to the device's stable stiffness)")
+      ->capture_default_str();
+  cmd->add_option("--vision-dropout", args->dropout,
+                  "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
+                  "watchdog; the last good model stays in force)");
+  cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
+  cmd->callback([args] { run(*args); });
+});
+
+}  // namespace
+}  // namespace beatsim::app

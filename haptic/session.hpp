@@ -1,0 +1,61 @@
+// haptic/session.hpp
+// The multirate runtime of `beatsim session`, headless: a vision thread at camera rate stamps
+// tracked frames, a model thread at the FEM rate turns the newest frame and the newest haptic
+// contact into a contact model, the servo loop renders it at 1 kHz, and a logger thread drains the
+// per-tick ring to CSV. Values pass only through LatestValue slots and the SPSC ring.
+//
+// Until the vision and twin branches land, the vision stage is a stand-in: it stamps frames at
+// the camera rate (optionally flagged invalid over a drop-out window) and the model stage drives
+// its boundary by a scripted motion evaluated at the frame's time stamp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+
+#include "haptic/contact_model.hpp"
+#include "haptic/device.hpp"
+#include "haptic/model_stage.hpp"
+#include "haptic/pipeline.hpp"
+#include "haptic/scripted_device.hpp"
+#include "haptic/servo_loop.hpp"
+
+namespace beatsim::haptic {
+
+struct SessionConfig {
+  double duration = 10;     // s
+  double camera_rate = 30;  // Hz
+  double fem_rate = 30;     // Hz
+  ServoConfig servo;        // rate = haptic rate
+  PipelineConfig pipeline;
+  std::filesystem::path log;  // per-tick CSV; empty: none
+  double dropout_start = -1;  // s; frames in [start, start + length) are flagged invalid
+  double dropout_length = 0;  // s
+};
+
+struct SessionSummary {
+  TimingStats timing;
+  double duration = 0;
+  std::uint64_t frames = 0, frames_invalid = 0;
+  std::uint64_t solves = 0, models_rejected = 0;
+  double solve_ms_mean = 0, solve_ms_max = 0;
+  std::uint64_t contact_ticks = 0;
+  std::string device, model, vision;
+};
+
+// Runs a session; progress (once a second) goes to `progress` when not null. Throws
+// std::invalid_argument for bad rates or durations, std::runtime_error when the log cannot be
+// written.
+SessionSummary run_session(Device& device, ModelStage& model, const SessionConfig& config,
+                           std::ostream* progress);
+
+// The summary as JSON (ticks_total, ticks_late, ticks_missed, compute_us_p50, compute_us_p999,
+// force_max_N and the rest).
+void write_summary_json(const SessionSummary& summary, const std::filesystem::path& file);
+
+// The hand of the simulated PHANToM in a session: from 8 mm above (x0, y0), press 4 mm into the
+// surface, slide 10 mm along x and back, release; every 4 s.
+Trajectory press_cycle(double x0, double y0);
+
+}  // namespace beatsim::haptic
