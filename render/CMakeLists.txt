@@ -1,5 +1,6 @@
-# All VTK types stay inside render/ (STYLE.md).
-add_library(beatsim_render INTERFACE)
-add_library(beatsim::render ALIAS beatsim_render)
-target_include_directories(beatsim_render INTERFACE "${PROJECT_SOURCE_DIR}")
-target_link_libraries(beatsim_render INTERFACE beatsim::mesh)
+# All VTK types stay inside render/ (STYLE.md): public headers take Eigen, mesh::TetMesh, std values.
+beatsim_module(render
+  SOURCES boundary_surface.cpp preview_mesh.cpp vtk_io.cpp
+  PUBLIC_DEPS beatsim::mesh
+  PRIVATE_DEPS ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS beatsim_render MODULES ${VTK_LIBRARIES})
