@@ -1,5 +1,10 @@
 # Render tests read files back with VTK's own readers, so they link VTK directly (tests only).
 beatsim_test(NAME render_unit_tests LABEL unit
-  SOURCES boundary_surface_test.cpp vtk_io_test.cpp
+  SOURCES boundary_surface_test.cpp vtk_io_test.cpp interactive_stylus_test.cpp
   DEPS beatsim::render ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS render_unit_tests MODULES ${VTK_LIBRARIES})
+# Anything that opens a render window (off screen, under xvfb-run).
+beatsim_test(NAME render_integration_tests LABEL integration
+  SOURCES charts_test.cpp
+  DEPS beatsim::render ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS render_integration_tests MODULES ${VTK_LIBRARIES})
