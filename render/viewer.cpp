@@ -55,14 +55,14 @@ class StylusStyle : public vtkInteractorStyleTrackballCamera {
   vtkTypeMacro(StylusStyle, vtkInteractorStyleTrackballCamera)
 
       InteractiveStylus* stylus = nullptr;
-  std::function<void(SessionKey)> on_key;
+  Viewer::KeyHandler on_key;
 
   void OnChar() override {}  // no wireframe/fly-to/exit letters: keys are ours (OnKeyPress)
   void OnKeyPress() override {
     const std::string key = GetInteractor()->GetKeySym() ? GetInteractor()->GetKeySym() : "";
     const SessionKey k =
         stylus ? stylus->key(key) : (key == "q" || key == "Escape" ? SessionKey::quit : SessionKey::none);
-    if (on_key && k != SessionKey::none) on_key(k);
+    if (on_key) on_key(key, k);
     if (k == SessionKey::quit) GetInteractor()->TerminateApp();
   }
   void OnLeftButtonDown() override {
@@ -406,8 +406,8 @@ fs::path Viewer::save_frame(const fs::path& dir, int index) {
   return file;
 }
 
-void Viewer::run(InteractiveStylus* stylus, const std::function<bool()>& tick,
-                 const std::function<void(SessionKey)>& on_key, double period_s) {
+void Viewer::run(InteractiveStylus* stylus, const std::function<bool()>& tick, const KeyHandler& on_key,
+                 double period_s) {
   Impl& m = *impl_;
   if (m.opt.offscreen)
     throw std::invalid_argument("viewer: run() needs an on-screen window (drop --offscreen)");

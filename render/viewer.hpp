@@ -74,10 +74,12 @@ class Viewer {
   std::filesystem::path save_frame(const std::filesystem::path& dir, int index);
   bool force_warning() const;  // the last set_tool() force was above the safe limit
 
-  // On-screen loop: keys and Ctrl+drag go to the stylus (may be null: camera only), SessionKey
-  // results to on_key; tick() runs every period_s and returns false to stop. Blocks until quit.
-  void run(InteractiveStylus* stylus, const std::function<bool()>& tick,
-           const std::function<void(SessionKey)>& on_key, double period_s = 1.0 / 30);
+  // On-screen loop: keys and Ctrl+drag go to the stylus (may be null: camera only, q quits);
+  // every key press reaches on_key with its VTK keysym and the stylus' SessionKey; tick() runs
+  // every period_s and returns false to stop. Blocks until quit.
+  using KeyHandler = std::function<void(const std::string& keysym, SessionKey key)>;
+  void run(InteractiveStylus* stylus, const std::function<bool()>& tick, const KeyHandler& on_key,
+           double period_s = 1.0 / 30);
 
  private:
   struct Impl;
