@@ -155,6 +155,8 @@ struct Viewer::Impl {
   vtkNew<vtkMatrix4x4> arrow_matrix;
 
   vtkNew<vtkTextActor> hud, alarm;
+  vtkNew<vtkPolyData> path;
+  vtkNew<vtkActor> path_actor;
 
   explicit Impl(const Surface& s, const ViewerOptions& o) : opt(o), vertices(s.vertices.rows()) {
     if (o.width < 64 || o.height < 64 || o.width > 8192 || o.height > 8192)
@@ -250,6 +252,14 @@ struct Viewer::Impl {
       a->VisibilityOff();
       renderer->AddActor(a);
     }
+
+    vtkNew<vtkPolyDataMapper> path_mapper;
+    path_mapper->SetInputData(path);
+    path_actor->SetMapper(path_mapper);
+    path_actor->GetProperty()->SetColor(0.6, 0.9, 1.0);
+    path_actor->GetProperty()->SetLineWidth(2);
+    path_actor->VisibilityOff();
+    renderer->AddActor(path_actor);
 
     hud->GetTextProperty()->SetFontSize(16);
     hud->GetTextProperty()->SetColor(0.95, 0.95, 0.95);
@@ -374,6 +384,18 @@ void Viewer::set_tool(const ToolState& t) {
 }
 
 void Viewer::set_hud(const HudInfo& hud) { impl_->set_hud(hud); }
+
+void Viewer::set_path(const Eigen::MatrixX3d& p) {
+  Impl& m = *impl_;
+  if (!p.allFinite()) throw std::invalid_argument("viewer: a path point is not finite");
+  m.path->SetPoints(detail::to_vtk_points(p));
+  vtkNew<vtkCellArray> line;
+  line->InsertNextCell(static_cast<int>(p.rows()));
+  for (vtkIdType i = 0; i < p.rows(); ++i) line->InsertCellPoint(i);
+  m.path->SetLines(line);
+  m.path->Modified();
+  m.path_actor->SetVisibility(p.rows() > 1);
+}
 
 bool Viewer::force_warning() const { return impl_->warning; }
 

@@ -66,6 +66,8 @@ class Viewer {
   void set_dots(const Eigen::MatrixX3d& dots, const std::vector<std::uint8_t>& valid);
   void set_tool(const ToolState& tool);
   void set_hud(const HudInfo& hud);
+  // A polyline (e.g. the whole recorded stylus path, #k by 3 mm); rebuilt, so call it rarely.
+  void set_path(const Eigen::MatrixX3d& path);
 
   void render();
   // The last rendered frame to PNG (renders first when nothing has been rendered).
