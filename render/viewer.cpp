@@ -401,6 +401,7 @@ bool Viewer::force_warning() const { return impl_->warning; }
 
 void Viewer::render() {
   impl_->window->Render();
+  impl_->window->WaitForCompletion();  // glFinish: a frame's time includes the GPU's work
   impl_->rendered = true;
 }
 

@@ -69,7 +69,7 @@ class Viewer {
   // A polyline (e.g. the whole recorded stylus path, #k by 3 mm); rebuilt, so call it rarely.
   void set_path(const Eigen::MatrixX3d& path);
 
-  void render();
+  void render();  // returns when the GPU has finished the frame
   // The last rendered frame to PNG (renders first when nothing has been rendered).
   void screenshot(const std::filesystem::path& png);
   // Frame sequence for movies: <dir>/frame_000042.png; returns the file written.
