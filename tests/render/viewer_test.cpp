@@ -168,3 +168,35 @@ TEST(Viewer, GoldenImage) {
 
 }  // namespace
 }  // namespace beatsim::render
+
+namespace beatsim::render {
+namespace {
+
+// The on-screen loop (an Xvfb window here): the timer drives tick() until it returns false.
+TEST(Viewer, OnScreenLoopRunsTicksUntilStopped) {
+  const mesh::TetMesh m = preview_mesh(mesh::load_scene("membrane"), 6, 6, 1);
+  const Surface s = boundary_surface(m);
+  ViewerOptions o;
+  o.width = 200;
+  o.height = 150;
+  Viewer v(s, o);
+  InteractiveStylus stylus({0, 0, 10}, 0.5, {50, 50, 50});
+  int ticks = 0;
+  v.run(
+      &stylus,
+      [&] {
+        v.set_surface(s.vertices, Eigen::VectorXd::Constant(s.vertices.rows(), ticks));
+        return ++ticks < 5;
+      },
+      nullptr, 0.01);
+  EXPECT_EQ(ticks, 5);
+  ViewerOptions off = o;
+  off.offscreen = true;
+  Viewer w(s, off);
+  EXPECT_THROW(w.run(
+                   nullptr, [] { return false; }, nullptr),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace beatsim::render
