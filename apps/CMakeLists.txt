@@ -1,5 +1,6 @@
 # One executable, `beatsim`; every apps/cmd_*.cpp adds one subcommand (apps/command.hpp).
-file(GLOB BEATSIM_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp")
+file(GLOB BEATSIM_COMMANDS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp"
+     "${CMAKE_CURRENT_SOURCE_DIR}/experiment*.cpp")
 add_executable(beatsim main.cpp ${BEATSIM_COMMANDS})
 target_include_directories(beatsim PRIVATE "${PROJECT_SOURCE_DIR}")
 target_link_libraries(beatsim PRIVATE beatsim::mesh beatsim::fem beatsim::vision beatsim::haptic CLI11::CLI11)

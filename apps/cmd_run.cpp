@@ -1,52 +1,86 @@
-// beatsim run: the main job on the built-in default scene (README's first command).
+// beatsim run: the main job (README's first command): all three experiments on the built-in
+// twin, DIR/report.md with figures and numbers, DIR/metrics.json, a .pvd series per experiment.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 
 #include "apps/command.hpp"
-#include "fem/roark.hpp"
-#include "mesh/io.hpp"
-#include "mesh/make_mesh.hpp"
-#include "mesh/scene.hpp"
+#include "apps/experiments.hpp"
 
 namespace beatsim::app {
 namespace {
 
-struct RunArgs {
-  SceneArgs scene;
-  std::string output = "out";
+struct Floor {
+  const char* metric;
+  double limit;
+  bool below;  // true: metric <= limit passes
+  const char* text;
 };
 
-void run(const RunArgs& args) {
-  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  std::filesystem::create_directories(args.output);
-  const std::filesystem::path dir = args.output;
-  std::cerr << "run: [1/2] meshing " << scene.name << "\n";
-  const mesh::TetMesh m = mesh::make_mesh(scene);
-  mesh::write_vtu(m, dir / (scene.name + ".vtu"));
-  std::cerr << "run:       " << m.node_count() << " nodes, " << m.tet_count() << " tets -> "
-            << (dir / (scene.name + ".vtu")).string() << "\n";
-  if (scene.kind == mesh::SceneKind::membrane) {
-    std::cerr << "run: [2/2] Roark force table (paper eq. 4.1) for the indentation sweep\n";
-    const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
-                           scene.membrane.thickness};
-    std::ofstream csv(dir / "roark_force_deflection.csv");
-    csv << "deflection_mm,force_N\n";
-    for (double y : parse_range("0:0.5:5", "sweep"))
-      csv << y << "," << fem::roark_force_from_deflection(y, 0, plate) << "\n";
+// The floors of issue 7, checked and printed in the report.
+constexpr Floor kFloors[] = {
+    {"indentation.center_disp_rms_mm", 0.05, true, "5.1 centre node displacement, vision vs robot, RMS <= 0.05 mm"},
+    {"indentation.force_fem_rms_rel", 0.05, true, "5.1 FEM force from vision within 5 % RMS of the sensor (1-5 mm)"},
+    {"trajectory.rms_mm", 0.3, true, "5.2 3-D tracking RMS <= 0.3 mm"},
+    {"beating.rms_mm", 0.5, true, "beating: tracking RMS <= 0.5 mm"},
+    {"beating.residual_ratio", 5.0, false, "beating: residual motion after prediction >= 5x smaller"},
+};
+
+void run(const experiments::Options& o) {
+  const auto start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(o.out);
+  std::map<std::string, double> metrics;
+  std::string sections;
+  int k = 0;
+  for (auto* experiment : {&experiments::indentation, &experiments::trajectory, &experiments::beating}) {
+    const char* names[] = {"indentation (5.1)", "trajectory (5.2)", "beating heart"};
+    std::cerr << "run: [" << k + 1 << "/3] " << names[k] << "\n";
+    const experiments::Result r = (*experiment)(o);
+    metrics.insert(r.metrics.begin(), r.metrics.end());
+    sections += r.report;
+    ++k;
   }
-  std::cout << "run: results in " << dir.string() << "\n";
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  metrics["run.seconds"] = seconds;
+  experiments::write_metrics_json(o.out / "metrics.json", metrics);
+
+  std::ofstream md(o.out / "report.md");
+  md << std::setprecision(4);
+  md << "# beatsim: the paper's experiments on the digital twin\n\n"
+     << "Stereo images rendered by the twin from a reference model independent of the estimators, tracked by "
+        "the vision stage, turned into forces by the condensed FEM and by Roark's formula (the oracle). "
+     << (o.quick ? "Shortened run (--quick). " : "") << "Run time " << seconds << " s.\n\n"
+     << "| floor | measured | met |\n|---|---|---|\n";
+  for (const Floor& f : kFloors) {
+    const auto it = metrics.find(f.metric);
+    const bool have = it != metrics.end() && std::isfinite(it->second);
+    const bool met = have && (f.below ? it->second <= f.limit : it->second >= f.limit);
+    md << "| " << f.text << " | " << (have ? std::to_string(it->second) : "n/a") << " | " << (met ? "yes" : "**no**")
+       << " |\n";
+  }
+  md << "\n" << sections << "All numbers: `metrics.json`.\n";
+  std::cout << "run: report " << (o.out / "report.md").string() << ", metrics " << (o.out / "metrics.json").string()
+            << " (" << std::fixed << std::setprecision(1) << seconds << " s)\n";
 }
 
 const Command command(0, [](CLI::App& root) {
-  auto args = std::make_shared<RunArgs>();
-  CLI::App* cmd =
-      root.add_subcommand("run",
-                          "The main job on the built-in default scene: writes every result under -o DIR.\n"
-                          "Example: beatsim run -o out");
-  add_scene_options(*cmd, args->scene);
-  cmd->add_option("-o,--output", args->output, "Output directory")->capture_default_str();
-  cmd->callback([args] { run(*args); });
+  auto o = std::make_shared<experiments::Options>();
+  CLI::App* cmd = root.add_subcommand(
+      "run",
+      "The main job: experiments 5.1 (indentation), 5.2 (trajectory) and the beating heart on the built-in\n"
+      "digital twin; writes DIR/report.md (figures, numbers, the floors met or not), DIR/metrics.json and a\n"
+      ".pvd series per experiment (open in ParaView). Needs an X server for the charts (xvfb-run -a).\n"
+      "Example: beatsim run -o out");
+  cmd->add_option("-o,--output", o->out, "Output directory")->capture_default_str();
+  cmd->add_flag("--quick", o->quick, "Shortened experiments (about a fifth of the time)");
+  cmd->add_option("--supersample", o->supersample, "Twin anti-aliasing: samples per pixel side (1-8)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8));
+  cmd->add_option("--seed", o->seed, "Seed of the twin's and the sensor's noise")->capture_default_str();
+  cmd->add_flag("!--no-charts", o->charts, "Skip the PNG charts (no X server needed)");
+  cmd->callback([o] { run(*o); });
 });
 
 }  // namespace

@@ -126,7 +126,7 @@ StabilisationReport evaluate_stabilisation(const std::vector<double>& times,
   double residual2 = 0, occluded2 = 0;
   for (size_t i = 0; i < n; ++i) {
     while (fed < n && times[fed] <= times[i] - latency_s + 1e-12) {
-      if (valid[fed]) predictor.observe(times[fed], positions.row(fed).transpose());
+      if (valid[fed]) predictor.observe(times[fed], observed.row(fed).transpose());
       ++fed;
     }
     if (times[i] - times.front() < warmup_s) continue;

@@ -1,0 +1,324 @@
+// Experiment 5.2 (tracking a point on the textured foam heart in 3-D) and the beating heart
+// (paper Fig. 11) with prediction of the target's motion, beyond the paper.
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "apps/experiments.hpp"
+#include "mesh/scene.hpp"
+#include "render/charts.hpp"
+#include "render/vtk_io.hpp"
+#include "vision/camera.hpp"
+#include "vision/motion_prediction.hpp"
+#include "vision/rectify.hpp"
+#include "vision/rig.hpp"
+#include "vision/ssd_tracker.hpp"
+#include "vision/twin.hpp"
+#include "vision/twin_heart.hpp"
+
+namespace beatsim::app::experiments {
+namespace {
+
+vision::HeartPatchShape shape_of(const mesh::Scene& scene) {
+  if (scene.kind != mesh::SceneKind::heart_patch)
+    throw std::invalid_argument(scene.source.string() + ": the heart experiments need a heart_patch scene");
+  return {scene.heart.length, scene.heart.width, scene.heart.dome_height};
+}
+
+Eigen::Vector2d left_pixel(const vision::StereoRig& rig, const Eigen::Vector3d& world) {
+  return vision::project(rig.left, vision::world_to_left(rig, world));
+}
+
+struct Track {
+  std::vector<double> time;
+  Eigen::MatrixX3d tracked, truth;
+  std::vector<std::uint8_t> valid;
+  std::vector<double> sharpness;
+};
+
+// Renders the twin through `state_at` and follows the material point uv0 with the SSD tracker.
+// Frames in [occlude_from, occlude_to) are hidden from the tracker (an instrument over the target);
+// afterwards it is re-seeded where `reseed` predicts the target.
+// `observe(t, p)` sees every valid track as it is made.
+template <class StateAt, class Reseed, class Observe>
+Track follow(const std::string& name, const vision::StereoRig& rig, const vision::Rectifier& rectifier,
+             const Options& o, const std::shared_ptr<const vision::HeartTexture>& texture, StateAt&& state_at,
+             int frames, double fps, double occlude_from, double occlude_to, Reseed&& reseed, Observe&& observe) {
+  vision::Imaging imaging;
+  imaging.supersample = o.supersample;
+  const vision::TwinRenderer renderer(rig, imaging);
+  vision::SsdTracker tracker(rectifier);
+  const Eigen::Vector2d uv0(0, 0);  // the vessel through the patch centre
+  Track tr;
+  tr.tracked.setZero(frames, 3);
+  tr.truth.setZero(frames, 3);
+  bool lost = false;
+  for (int i = 0; i < frames; ++i) {
+    const double t = i / fps;
+    const vision::HeartSurface surface(texture, state_at(t));
+    const Eigen::Vector3d truth = surface.position(uv0);
+    tr.time.push_back(t);
+    tr.truth.row(i) = truth.transpose();
+    if (t >= occlude_from && t < occlude_to) {
+      tr.valid.push_back(0);
+      tr.sharpness.push_back(0);
+      lost = true;
+      continue;
+    }
+    const auto seed = static_cast<std::uint64_t>(o.seed) * 100000 + static_cast<std::uint64_t>(i);
+    const auto images = renderer.render(surface, seed, vision::jittered_lighting(0.03, seed),
+                                        vision::jittered_lighting(0.03, seed + 7));
+    const vision::TrackedPoint& p = (i == 0 || lost)
+                                        ? tracker.init(images.left, images.right,
+                                                       left_pixel(rig, i == 0 ? truth : reseed(t)))
+                                        : tracker.track(images.left, images.right);
+    lost = false;
+    tr.valid.push_back(p.valid);
+    tr.sharpness.push_back(p.quality);
+    tr.tracked.row(i) = p.world.transpose();
+    if (p.valid) observe(t, p.world);
+    if (i % 30 == 0 || i + 1 == frames)
+      progress(name, "frame " + std::to_string(i + 1) + "/" + std::to_string(frames) + ", error " +
+                         std::to_string((p.world - truth).norm()) + " mm" + (p.valid ? "" : " (lost)"));
+  }
+  return tr;
+}
+
+double tracking_rms(const Track& tr, int* valid_count = nullptr) {
+  std::vector<double> e;
+  for (size_t i = 0; i < tr.valid.size(); ++i)
+    if (tr.valid[i])
+      e.push_back((tr.tracked.row(static_cast<Eigen::Index>(i)) - tr.truth.row(static_cast<Eigen::Index>(i))).norm());
+  if (valid_count) *valid_count = static_cast<int>(e.size());
+  return e.empty() ? NAN : rms(e);
+}
+
+void write_track_csv(const std::filesystem::path& file, const Track& tr, const Eigen::MatrixX3d* predicted = nullptr) {
+  std::ofstream csv(file);
+  csv.precision(8);
+  csv << "time_s,tracked_x_mm,tracked_y_mm,tracked_z_mm,true_x_mm,true_y_mm,true_z_mm,valid,sharpness";
+  if (predicted) csv << ",predicted_x_mm,predicted_y_mm,predicted_z_mm";
+  csv << "\n";
+  for (size_t i = 0; i < tr.time.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    csv << tr.time[i] << "," << tr.tracked(k, 0) << "," << tr.tracked(k, 1) << "," << tr.tracked(k, 2) << ","
+        << tr.truth(k, 0) << "," << tr.truth(k, 1) << "," << tr.truth(k, 2) << "," << int(tr.valid[i]) << ","
+        << tr.sharpness[i];
+    if (predicted) csv << "," << (*predicted)(k, 0) << "," << (*predicted)(k, 1) << "," << (*predicted)(k, 2);
+    csv << "\n";
+  }
+}
+
+// The tracked point as a .pvd series of one-point .vtp files, with true timestamps.
+std::filesystem::path write_track_pvd(const std::filesystem::path& dir, const std::string& stem, const Track& tr) {
+  render::PvdSeries pvd(dir / (stem + ".pvd"));
+  for (size_t i = 0; i < tr.time.size(); ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    Eigen::MatrixX3d pts(2, 3);
+    pts.row(0) = tr.tracked.row(k);
+    pts.row(1) = tr.truth.row(k);
+    const std::string file = stem + "_" + std::to_string(i) + ".vtp";
+    render::write_points_vtp(dir / file, pts, {tr.valid[i], 1});
+    pvd.add(tr.time[i], file);
+  }
+  pvd.flush();
+  return pvd.file();
+}
+
+// Real recorded heart-surface motion (SOURCES.md 9): the POI column of the UESTC CSVs, mean
+// removed, at an assumed 25 fps (the data do not state their rate).
+std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which) {
+  std::filesystem::path file = which;
+  if (which == "uestc-invivo" || which == "uestc-phantom") {
+    const char* env = std::getenv("BEATSIM_DATA");
+    const std::filesystem::path data = env ? env : std::filesystem::path(mesh::assets_dir()) / ".." / ".." / "shared" / "data";
+    file = data / "heart_motion_3d_trajectories_uestc" /
+           (which == "uestc-invivo" ? "measuresInvivo.csv" : "measuresPhantom.csv");
+  }
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument("--motion " + which + ": cannot read " + file.string());
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("frame,poi_x,poi_y,poi_z", 0) != 0)
+    throw std::invalid_argument(file.string() + ": expected a header starting 'frame,poi_x,poi_y,poi_z'");
+  std::vector<Eigen::Vector3d> p;
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::stringstream ss(line);
+    std::string cell;
+    double v[4];
+    for (double& x : v) {
+      if (!std::getline(ss, cell, ',')) throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + " is short");
+      x = std::stod(cell);
+    }
+    p.emplace_back(v[1], v[2], v[3]);
+  }
+  if (p.size() < 50) throw std::invalid_argument(file.string() + ": fewer than 50 samples");
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& q : p) mean += q;
+  mean /= static_cast<double>(p.size());
+  for (auto& q : p) q -= mean;
+  return [p](double t) {
+    const double f = std::clamp(t * 25.0, 0.0, static_cast<double>(p.size() - 1));
+    const auto i = std::min(static_cast<size_t>(f), p.size() - 2);
+    const double a = f - static_cast<double>(i);
+    return Eigen::Vector3d((1 - a) * p[i] + a * p[i + 1]);
+  };
+}
+
+}  // namespace
+
+Result trajectory(const Options& o) {
+  constexpr const char* kName = "trajectory";
+  const mesh::Scene scene = mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides);
+  const vision::HeartPatchShape shape = shape_of(scene);
+  const vision::StereoRig rig = vision::read_rig(scene.rig);
+  const vision::Rectifier rectifier(rig);
+  const std::filesystem::path dir = o.out / kName;
+  std::filesystem::create_directories(dir);
+  const auto texture = std::make_shared<const vision::HeartTexture>(shape, o.seed + 6);
+  const vision::PaperTrajectory traj;  // x = 10 cos, y = 10 sin, z = 10 (cos + sin) mm at 50 mm/s
+  const int frames = o.quick ? 20 : 60;
+  const double fps = frames / traj.period();  // one loop of the trajectory
+  progress(kName, "one loop of the paper's trajectory: " + std::to_string(frames) + " frames at " +
+                      std::to_string(fps) + " fps, " + std::to_string(traj.speed) + " mm/s");
+  const Track tr = follow(
+      kName, rig, rectifier, o, texture,
+      [&](double t) {
+        vision::HeartState s;
+        s.t = traj.position(t);
+        return s;
+      },
+      frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); }, [](double, const Eigen::Vector3d&) {});
+  int valid = 0;
+  const double err = tracking_rms(tr, &valid);
+  Result r;
+  r.metrics["trajectory.rms_mm"] = err;
+  r.metrics["trajectory.valid_fraction"] = valid / static_cast<double>(frames);
+  write_track_csv(dir / "trajectory.csv", tr);
+  r.files.push_back(dir / "trajectory.csv");
+  r.files.push_back(write_track_pvd(dir, "trajectory", tr));
+  std::ostringstream md;
+  md << "## Experiment 5.2: tracking a point in 3-D\n\n"
+     << "The textured foam heart patch moves on x = 10 cos t, y = 10 sin t, z = 10 (cos t + sin t) mm at "
+     << traj.speed << " mm/s; the SSD tracker (20 x 20 template, scanline search) follows the vessel at the "
+     << "patch centre over " << frames << " frames.\n\n- 3-D tracking RMS error: " << err << " mm (" << valid << "/"
+     << frames << " frames valid)\n";
+  if (o.charts) {
+    Eigen::MatrixX3d commanded = tr.truth;
+    const auto files = render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, commanded, tr.valid);
+    for (const auto& f : files) {
+      md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
+      r.files.push_back(f);
+    }
+    md << "\n";
+  }
+  md << "\nTable: `" << kName << "/trajectory.csv`; ParaView series: `" << kName << "/trajectory.pvd`.\n\n";
+  r.report = md.str();
+  return r;
+}
+
+Result beating(const Options& o) {
+  constexpr const char* kName = "beating";
+  const mesh::Scene scene = mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides);
+  const vision::HeartPatchShape shape = shape_of(scene);
+  const vision::StereoRig rig = vision::read_rig(scene.rig);
+  const vision::Rectifier rectifier(rig);
+  const std::filesystem::path dir = o.out / kName;
+  std::filesystem::create_directories(dir);
+  const auto texture = std::make_shared<const vision::HeartTexture>(shape, o.seed + 6);
+  const double fps = scene.rates.camera;
+  const double seconds = o.quick ? 8.0 : 20.0;
+  const int frames = static_cast<int>(seconds * fps);
+  const double warmup = o.quick ? 4.0 : 10.0;
+  const double occlude_from = o.quick ? 6.0 : 14.0, occlude_to = occlude_from + 0.5;
+
+  std::function<vision::HeartState(double)> state_at;
+  std::string motion_text;
+  if (o.motion == "synthetic") {
+    const vision::BeatingMotion beat;
+    state_at = [beat, shape](double t) { return beat.state(shape, t); };
+    motion_text = "a pulsatile beating heart (" + std::to_string(beat.heart_rate) + " Hz with harmonics, respiration " +
+                  std::to_string(beat.respiration_rate) + " Hz, bulging and drifting)";
+  } else {
+    const auto path = recorded_motion(o.motion);
+    state_at = [path](double t) {
+      vision::HeartState s;
+      s.t = path(t);
+      return s;
+    };
+    motion_text = "recorded heart-surface motion '" + o.motion + "' (UESTC, assumed 25 fps) as a rigid motion";
+  }
+  progress(kName, std::to_string(frames) + " frames at " + std::to_string(fps) + " fps of " + motion_text);
+
+  // The live predictor, fed with every valid track, re-seeds the tracker after the occlusion.
+  vision::MotionPredictor live;
+  const Track tr = follow(
+      kName, rig, rectifier, o, texture, state_at, frames, fps, occlude_from, occlude_to,
+      [&](double t) { return live.predict(t); }, [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
+
+  int valid = 0;
+  const double err = tracking_rms(tr, &valid);
+  // Stabilised frame: the robot follows the prediction made from tracks one camera frame old.
+  std::vector<bool> seen(tr.valid.begin(), tr.valid.end());
+  const vision::StabilisationReport st =
+      vision::evaluate_stabilisation(tr.time, tr.tracked, seen, tr.truth, 1.0 / fps, warmup);
+  Eigen::MatrixX3d predicted(frames, 3);
+  {
+    vision::MotionPredictor p;
+    size_t k = 0;
+    for (int i = 0; i < frames; ++i) {
+      for (; k < tr.time.size() && tr.time[k] <= tr.time[static_cast<size_t>(i)] - 1.0 / fps + 1e-12; ++k)
+        if (tr.valid[k]) p.observe(tr.time[k], tr.tracked.row(static_cast<Eigen::Index>(k)).transpose());
+      predicted.row(i) = p.predict(tr.time[static_cast<size_t>(i)]).transpose();
+    }
+  }
+  Result r;
+  r.metrics["beating.rms_mm"] = err;
+  r.metrics["beating.residual_ratio"] = st.ratio;
+  r.metrics["beating.raw_motion_rms_mm"] = st.raw_rms_mm;
+  r.metrics["beating.residual_rms_mm"] = st.residual_rms_mm;
+  r.metrics["beating.occluded_residual_rms_mm"] = st.occluded_rms_mm;
+  r.metrics["beating.heart_hz"] = st.heart_hz;
+  r.metrics["beating.respiration_hz"] = st.respiration_hz;
+  r.metrics["beating.valid_fraction"] = valid / static_cast<double>(frames);
+  write_track_csv(dir / "beating.csv", tr, &predicted);
+  r.files.push_back(dir / "beating.csv");
+  r.files.push_back(write_track_pvd(dir, "beating", tr));
+  std::ostringstream md;
+  md << "## Beating heart (paper Fig. 11) and motion prediction\n\n"
+     << "The patch moves with " << motion_text << "; " << frames << " frames at " << fps
+     << " fps; an instrument hides the target from " << occlude_from << " s to " << occlude_to
+     << " s and the tracker is re-seeded from the prediction.\n\n"
+     << "- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frames << " frames valid)\n"
+     << "- motion of the target: " << st.raw_rms_mm << " mm RMS; residual in the stabilised frame (prediction "
+     << "one frame ahead, after " << warmup << " s): " << st.residual_rms_mm << " mm RMS, " << st.ratio
+     << "x smaller\n- over the occlusion the prediction is off by " << st.occluded_rms_mm << " mm RMS ("
+     << st.occluded << " frames)\n- estimated heart rate " << st.heart_hz << " Hz, respiration " << st.respiration_hz
+     << " Hz\n";
+  if (o.charts) {
+    const auto files = render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid);
+    for (const auto& f : files) {
+      md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
+      r.files.push_back(f);
+    }
+    std::vector<render::Series> residual(1);
+    residual[0].name = "|true - predicted| (mm)";
+    std::vector<render::Series> raw(1);
+    for (int i = 0; i < frames; ++i)
+      if (tr.time[static_cast<size_t>(i)] >= warmup) {
+        residual[0].x.push_back(tr.time[static_cast<size_t>(i)]);
+        residual[0].y.push_back((predicted.row(i) - tr.truth.row(i)).norm());
+      }
+    const auto png = dir / "stabilised_residual.png";
+    render::write_xy_chart(png, {"Residual motion in the stabilised frame", "time (s)", "residual (mm)"}, residual);
+    md << "![residual](" << kName << "/" << png.filename().string() << ")\n";
+    r.files.push_back(png);
+  }
+  md << "\nTable: `" << kName << "/beating.csv` (tracked, true and predicted positions); ParaView series: `" << kName
+     << "/beating.pvd`.\n\n";
+  r.report = md.str();
+  return r;
+}
+
+}  // namespace beatsim::app::experiments
