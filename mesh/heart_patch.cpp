@@ -2,10 +2,13 @@
 #include "mesh/heart_patch.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <string>
 
+#include "mesh/detail/extrude.hpp"
 #include "mesh/detail/prism.hpp"
 #include "mesh/detail/sizing.hpp"
 #include "mesh/quality.hpp"
@@ -70,37 +73,117 @@ TetMesh make_heart_patch_mesh(const Scene& scene) {
   in.top_points = tracked;
   in.top_point_sizes.assign(tracked.size(), h);
 
+  // Pass 1: TetGen meshes the flat prism; only its top face is kept, a sized triangulation of the
+  // ellipse with the tracked points as vertices.
   TetgenOptions opt;
   opt.radius_edge_ratio = scene.mesh.radius_edge_ratio;
   opt.max_volume = detail::regular_tet_volume(h);
-  opt.order = scene.mesh.order;
-  TetMesh mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+  const TetMesh flat = tetrahedralize_plc(detail::prism_plc(in), opt);
+  const std::vector<std::array<int, 3>> top_tris = detail::faces_in_plane(flat, 0, tol);
+  std::vector<int> local(static_cast<std::size_t>(flat.node_count()), -1);
+  for (const auto& tri : top_tris)
+    for (int v : tri) local[static_cast<std::size_t>(v)] = 0;
+  int nt = 0;  // top vertices
+  for (int& id : local)
+    if (id == 0) id = nt++;
 
+  // Pass 2: the curved boundary as a PLC of small planar facets: the top triangles lifted onto the
+  // dome, the same triangles lowered by the thickness for the base, and vertical side quads (each
+  // is planar: its top and bottom edges are parallel, a thickness apart). TetGen fills it with
+  // -Y, so the boundary keeps these exact vertices and every surface node lies on its surface.
+  Plc curved;
+  curved.points.resize(2 * nt, 3);
+  for (int v = 0; v < flat.node_count(); ++v) {
+    const int i = local[static_cast<std::size_t>(v)];
+    if (i < 0) continue;
+    const double x = flat.nodes(v, 0), y = flat.nodes(v, 1);
+    const double z = std::max(0.0, heart_top_height(g, x, y));  // >= 0 inside the inscribed polygon
+    curved.points.row(i) << x, y, z;
+    curved.points.row(nt + i) << x, y, z - g.thickness;
+  }
+  std::map<std::pair<int, int>, int> edge_uses;  // directed top edges; outline edges appear once
+  for (const auto& tri : top_tris) {
+    const int a = local[static_cast<std::size_t>(tri[0])], b = local[static_cast<std::size_t>(tri[1])],
+              c = local[static_cast<std::size_t>(tri[2])];
+    curved.facets.push_back({{a, b, c}});
+    curved.facets.push_back({{nt + a, nt + c, nt + b}});
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}})
+      ++edge_uses[{std::min(p, q), std::max(p, q)}];
+  }
+  // Side quads would be thickness / h times taller than wide: split them into layers of about h.
+  const int side_layers = std::max(1, static_cast<int>(std::lround(g.thickness / h)));
+  std::map<int, std::vector<int>> column;  // top outline vertex -> its ids from top to base
+  for (const auto& [e, uses] : edge_uses)
+    if (uses == 1)
+      for (int v : {e.first, e.second}) column[v];
+  int next_id = 2 * nt;
+  for (auto& [v, ids] : column) {
+    ids.push_back(v);
+    for (int k = 1; k < side_layers; ++k) ids.push_back(next_id++);
+    ids.push_back(nt + v);
+  }
+  curved.points.conservativeResize(next_id, 3);
+  for (const auto& [v, ids] : column)
+    for (int k = 1; k < side_layers; ++k) {
+      curved.points.row(ids[static_cast<std::size_t>(k)]) = curved.points.row(v);
+      curved.points(ids[static_cast<std::size_t>(k)], 2) -= g.thickness * k / side_layers;
+    }
+  for (const auto& [e, uses] : edge_uses) {
+    if (uses != 1) continue;
+    const auto &ca = column[e.first], &cb = column[e.second];
+    for (int k = 0; k < side_layers; ++k)
+      curved.facets.push_back({{ca[static_cast<std::size_t>(k)], cb[static_cast<std::size_t>(k)],
+                                cb[static_cast<std::size_t>(k + 1)], ca[static_cast<std::size_t>(k + 1)]}});
+  }
+  const int n_boundary = next_id;  // points of the boundary; TetGen adds interior ones after
+  std::vector<bool> on_side(static_cast<std::size_t>(n_boundary), false);
+  for (const auto& [v, ids] : column)
+    for (int id : ids) on_side[static_cast<std::size_t>(id)] = true;
+  opt.preserve_boundary = true;
+  opt.order = scene.mesh.order;
+  TetMesh mesh = tetrahedralize_plc(curved, opt);
+
+  // Sets: the boundary points are the first n_boundary nodes (no Steiner points under -Y);
+  // quadratic mid-edge nodes join the sets of the boundary faces they sit on.
   auto& sets = mesh.node_sets;
   for (const char* name : {"top", "base", "side", "tracked"}) sets[name];
-  for (int v = 0; v < mesh.node_count(); ++v) {
-    const double z = mesh.nodes(v, 2);
-    if (std::abs(z) <= tol) sets["top"].push_back(v);
-    if (std::abs(z + g.thickness) <= tol) sets["base"].push_back(v);
-    if (detail::on_outline(in.ring, Eigen::Vector2d(mesh.nodes(v, 0), mesh.nodes(v, 1)), tol))
-      sets["side"].push_back(v);
-  }
-  for (std::size_t j = 0; j < tracked.size(); ++j) sets["tracked"].push_back(2 * n + static_cast<int>(j));
-
-  // Shear the flat prism onto the dome. phi >= 0 inside the inscribed outline polygon.
-  for (int v = 0; v < mesh.node_count(); ++v)
-    mesh.nodes(v, 2) += std::max(0.0, heart_top_height(g, mesh.nodes(v, 0), mesh.nodes(v, 1)));
-  if (mesh.order() == 2) {  // the map is not affine: put mid-edge nodes back on straight edges
-    static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}};
+  std::vector<char> in_top(static_cast<std::size_t>(mesh.node_count()), 0), in_base(in_top), in_side(in_top);
+  for (int v = 0; v < nt; ++v) in_top[static_cast<std::size_t>(v)] = 1;
+  for (int v = nt; v < 2 * nt; ++v) in_base[static_cast<std::size_t>(v)] = 1;
+  for (int v = 0; v < n_boundary; ++v)
+    in_side[static_cast<std::size_t>(v)] = on_side[static_cast<std::size_t>(v)];
+  if (mesh.order() == 2) {
+    static constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+    static constexpr int kMid[4][4] = {{-1, 4, 6, 7}, {4, -1, 5, 8}, {6, 5, -1, 9}, {7, 8, 9, -1}};
+    // Faces with every corner on the boundary; those used by one tet only are boundary faces.
+    std::map<std::array<int, 3>, std::vector<std::pair<int, int>>> candidates;
     for (int t = 0; t < mesh.tet_count(); ++t)
-      for (int e = 0; e < 6; ++e)
-        mesh.nodes.row(mesh.tets(t, 4 + e)) =
-            0.5 * (mesh.nodes.row(mesh.tets(t, kEdges[e][0])) + mesh.nodes.row(mesh.tets(t, kEdges[e][1])));
+      for (int f = 0; f < 4; ++f) {
+        std::array<int, 3> key{mesh.tets(t, kFaces[f][0]), mesh.tets(t, kFaces[f][1]),
+                               mesh.tets(t, kFaces[f][2])};
+        if (key[0] >= n_boundary || key[1] >= n_boundary || key[2] >= n_boundary) continue;
+        std::sort(key.begin(), key.end());
+        candidates[key].emplace_back(t, f);
+      }
+    for (const auto& [key, uses] : candidates) {
+      if (uses.size() != 1) continue;
+      const auto [a, b, c] = key;
+      const bool all_top = c < nt;
+      const bool all_base = a >= nt && c < 2 * nt;
+      auto& target = all_top ? in_top : all_base ? in_base : in_side;
+      const auto [t, f] = uses[0];
+      for (const auto& [i, j] : {std::pair{kFaces[f][0], kFaces[f][1]}, std::pair{kFaces[f][1], kFaces[f][2]},
+                                 std::pair{kFaces[f][2], kFaces[f][0]}})
+        target[static_cast<std::size_t>(mesh.tets(t, kMid[i][j]))] = 1;
+    }
   }
-  for (int t = 0; t < mesh.tet_count(); ++t)
-    if (!(tet_volume(mesh, t) > 0))
-      throw std::logic_error("heart patch: the dome map inverted tet " + std::to_string(t) +
-                             "; use a smaller mesh.edge_length");
+  for (int v = 0; v < mesh.node_count(); ++v) {
+    if (in_top[static_cast<std::size_t>(v)]) sets["top"].push_back(v);
+    if (in_base[static_cast<std::size_t>(v)]) sets["base"].push_back(v);
+    if (in_side[static_cast<std::size_t>(v)]) sets["side"].push_back(v);
+  }
+  for (std::size_t j = 0; j < tracked.size(); ++j)
+    sets["tracked"].push_back(local[static_cast<std::size_t>(2 * n) + j]);  // prism_plc layout
   return mesh;
 }
 

@@ -13,9 +13,11 @@ namespace beatsim::mesh {
 // The slab over the ellipse (x/A)^2 + (y/B)^2 <= 1 (A = length/2, B = width/2, outline a polygon
 // with vertices on the ellipse) between the top surface z = h phi(x, y) and the base
 // z = h phi(x, y) - thickness, phi = 1 - (x/A)^2 - (y/B)^2 (thickness measured along z).
-// Built by meshing the flat prism z in [-thickness, 0] with TetGen and shearing it by
-// z += h phi(x, y), a map of unit Jacobian determinant, so tets keep their orientation; every
-// node lies exactly on its surface and quadratic mid-edge nodes sit at straight-edge midpoints.
+// TetGen triangulates the flat ellipse (tracked points as vertices, edge length
+// mesh.edge_length / 2^mesh.refine); that triangulation is lifted onto the dome and lowered
+// for the base, and TetGen fills the closed curved boundary with -Y (boundary kept exactly, so
+// every surface node lies on its surface) under the radius-edge bound mesh.radius_edge_ratio.
+// Quadratic mid-edge nodes sit at straight-edge midpoints (on chords of the dome).
 // Node sets: "tracked" (heart_tracked_points, in that order), "top", "base" (the bottom face,
 // fixed) and "side".
 TetMesh make_heart_patch_mesh(const Scene& scene);

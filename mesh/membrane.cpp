@@ -10,6 +10,7 @@
 #include "mesh/detail/prism.hpp"
 #include "mesh/detail/sizing.hpp"
 #include "mesh/quadratic.hpp"
+#include "mesh/quality.hpp"
 #include "mesh/tetgen_mesher.hpp"
 
 namespace beatsim::mesh {
@@ -145,13 +146,20 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
   // swept down through the thickness in equal layers of prisms. Free tets in a slab thinner than
   // the edge length come out as slivers (min dihedral ~6 deg at the defaults); split prisms keep
   // the top triangles' quality.
+  // Prism tets are a little worse than the triangles they stand on, so if the final mesh misses
+  // mesh.radius_edge_ratio the top face is remeshed once under a 15% tighter TetGen bound (that
+  // fixes the defaults; finer meshes may still exceed it slightly: --stats reports the ratio).
+  const int nlayers = layers > 0 ? layers : membrane_layers(scene);
   TetgenOptions opt;
   opt.radius_edge_ratio = scene.mesh.radius_edge_ratio;
   opt.max_volume = detail::regular_tet_volume(h);
-  const TetMesh free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
-  const int nlayers = layers > 0 ? layers : membrane_layers(scene);
-  detail::Extrusion x =
-      detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
+  detail::Extrusion x;
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const TetMesh free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+    x = detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
+    if (max_radius_edge_ratio(x.mesh) <= scene.mesh.radius_edge_ratio) break;
+    opt.radius_edge_ratio = std::max(1.1, 0.85 * opt.radius_edge_ratio);
+  }
   TetMesh mesh = scene.mesh.order == 2 ? to_quadratic(x.mesh) : std::move(x.mesh);
 
   // Node sets, found geometrically so that Steiner and mid-edge nodes are included.
