@@ -9,6 +9,7 @@
 
 #include "mesh/make_mesh.hpp"
 #include "mesh/quality.hpp"
+#include "mesh/surface.hpp"
 
 namespace beatsim::mesh {
 namespace {
@@ -70,6 +71,26 @@ TEST(HeartPatch, SlabBetweenDomeAndBaseWithExactTrackedNodes) {
                         .norm(),
                     1e-12);
     }
+  }
+}
+
+TEST(HeartPatch, SetsLieOnTheBoundaryAndMeetTheQualityBound) {
+  Scene s = load_scene("heart_patch");
+  s.mesh.order = 2;
+  const TetMesh m = make_heart_patch_mesh(s);
+  EXPECT_LE(max_radius_edge_ratio(m), s.mesh.radius_edge_ratio);
+  const Surface skin = boundary_surface(m, true);  // corner and mid-edge nodes of boundary faces
+  const std::set<int> on_skin(skin.node_ids.begin(), skin.node_ids.end());
+  std::set<int> all;
+  for (const char* name : {"top", "base", "side"})
+    for (int id : m.set(name)) {
+      EXPECT_TRUE(on_skin.count(id)) << name << " node " << id << " is not on the boundary";
+      all.insert(id);
+    }
+  EXPECT_EQ(all, on_skin);  // and the three sets cover the whole boundary
+  for (int id : m.set("side")) {
+    const double x = m.nodes(id, 0) / 40, y = m.nodes(id, 1) / 30;
+    EXPECT_NEAR(x * x + y * y, 1.0, 0.01);  // on the outline polygon, inscribed in the ellipse
   }
 }
 

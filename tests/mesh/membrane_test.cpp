@@ -33,8 +33,28 @@ TEST(Membrane, EveryTetHasPositiveVolume) {
     ASSERT_GT(m.tet_count(), 1000);
     EXPECT_EQ(m.order(), order);
     for (int t = 0; t < m.tet_count(); ++t) ASSERT_GT(tet_volume(m, t), 0) << "tet " << t;
-    EXPECT_GT(dihedral_range(m).min_deg, 1.0);  // no flat slivers
   }
+}
+
+TEST(Membrane, DefaultMeshMeetsTheQualityBound) {
+  const Scene s = membrane(2);
+  const TetMesh m = make_membrane_mesh(s);
+  EXPECT_LE(max_radius_edge_ratio(m), s.mesh.radius_edge_ratio);  // the scene's TetGen -q bound
+  EXPECT_GT(dihedral_range(m).min_deg, 10.0);                     // no slivers (free TetGen: ~6)
+}
+
+TEST(Membrane, LayersThroughTheThickness) {
+  Scene s = membrane();
+  s.mesh.edge_length = 8;
+  const TetMesh one = make_membrane_mesh(s, {Eigen::Vector2d::Zero()}, 1);
+  const TetMesh three = make_membrane_mesh(s, {Eigen::Vector2d::Zero()}, 3);
+  const auto top = one.set("top").size();
+  EXPECT_EQ(one.set("bottom").size(), top);
+  EXPECT_EQ(static_cast<std::size_t>(one.node_count()), 2 * top);
+  EXPECT_EQ(static_cast<std::size_t>(three.node_count()), 4 * top);
+  EXPECT_EQ(three.tet_count(), 3 * one.tet_count());
+  EXPECT_NEAR(total_volume(three), total_volume(one), 1e-9 * total_volume(one));
+  EXPECT_EQ(membrane_layers(s), 1);  // 1.6 mm / 8 mm rounds to 0, at least 1
 }
 
 TEST(Membrane, VolumeIsThePrismOverTheRimPolygon) {
