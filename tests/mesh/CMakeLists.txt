@@ -2,3 +2,6 @@ beatsim_test(NAME mesh_unit_tests LABEL unit
   SOURCES scene_test.cpp tetgen_mesher_test.cpp membrane_test.cpp heart_patch_test.cpp surface_test.cpp
           io_test.cpp quadratic_test.cpp
   DEPS beatsim::mesh)
+beatsim_test(NAME mesh_integration_tests LABEL integration
+  SOURCES mesh_cli_test.cpp
+  DEPS beatsim::mesh)
