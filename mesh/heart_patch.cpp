@@ -78,7 +78,12 @@ TetMesh make_heart_patch_mesh(const Scene& scene) {
   TetgenOptions opt;
   opt.radius_edge_ratio = scene.mesh.radius_edge_ratio;
   opt.max_volume = detail::regular_tet_volume(h);
-  const TetMesh flat = tetrahedralize_plc(detail::prism_plc(in), opt);
+  TetMesh flat;
+  try {
+    flat = tetrahedralize_plc(detail::prism_plc(in), opt);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(where(scene) + ": meshing the heart patch failed: " + e.what());
+  }
   const std::vector<std::array<int, 3>> top_tris = detail::faces_in_plane(flat, 0, tol);
   std::vector<int> local(static_cast<std::size_t>(flat.node_count()), -1);
   for (const auto& tri : top_tris)
@@ -141,7 +146,13 @@ TetMesh make_heart_patch_mesh(const Scene& scene) {
     for (int id : ids) on_side[static_cast<std::size_t>(id)] = true;
   opt.preserve_boundary = true;
   opt.order = scene.mesh.order;
-  TetMesh mesh = tetrahedralize_plc(curved, opt);
+  TetMesh mesh;
+  try {
+    mesh = tetrahedralize_plc(curved, opt);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(where(scene) +
+                     ": filling the curved heart patch failed (try a smaller mesh.edge_length): " + e.what());
+  }
 
   // Sets: the boundary points are the first n_boundary nodes (no Steiner points under -Y);
   // quadratic mid-edge nodes join the sets of the boundary faces they sit on.

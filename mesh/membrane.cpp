@@ -66,6 +66,10 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
       throw SceneError(where(scene) + ": geometry.dots: dot " + std::to_string(d) + " at " + xy(p) +
                        " is on or too close to the rim polygon (inner radius " + std::to_string(apothem) +
                        " mm)");
+    for (int e = 0; e < d; ++e)
+      if ((g.dots[static_cast<std::size_t>(e)] - p).norm() < 1e-6 * a)
+        throw SceneError(where(scene) + ": geometry.dots: dots " + std::to_string(e) + " and " +
+                         std::to_string(d) + " coincide at " + xy(p));
     in.top_points.push_back(p);
     in.top_point_sizes.push_back(h);
   }
@@ -155,7 +159,12 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
   opt.max_volume = detail::regular_tet_volume(h);
   detail::Extrusion x;
   for (int attempt = 0; attempt < 2; ++attempt) {
-    const TetMesh free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+    TetMesh free_mesh;
+    try {
+      free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(where(scene) + ": meshing the membrane failed (dots or tips too close?): " + e.what());
+    }
     x = detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
     if (max_radius_edge_ratio(x.mesh) <= scene.mesh.radius_edge_ratio) break;
     opt.radius_edge_ratio = std::max(1.1, 0.85 * opt.radius_edge_ratio);

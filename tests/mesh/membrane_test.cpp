@@ -244,6 +244,9 @@ TEST(Membrane, BadInputGivesClearErrors) {
         make_membrane_mesh(bad, {{0, 0}});
       },
       ::testing::ThrowsMessage<SceneError>(HasSubstr("rim of tip 0")));
+  bad = s;
+  bad.membrane.dots.push_back(bad.membrane.dots[3]);  // a duplicate dot
+  EXPECT_THAT([&] { make_membrane_mesh(bad); }, ::testing::ThrowsMessage<SceneError>(HasSubstr("coincide")));
   EXPECT_THROW(make_membrane_mesh(load_scene("heart_patch")), SceneError);
 }
 
