@@ -107,9 +107,11 @@ const Command command(30, [](CLI::App& root) {
   auto args = std::make_shared<MeshArgs>();
   CLI::App* cmd = root.add_subcommand(
       "mesh",
-      "Tetrahedral mesh of the scene (TetGen, radius-edge ratio <= mesh.radius_edge_ratio).\n"
+      "Tetrahedral mesh of the scene (TetGen, radius-edge ratio <= mesh.radius_edge_ratio), edges\n"
+      "up to mesh.edge_length / 2^mesh.refine, 4- or 10-node tets (mesh.order).\n"
       "Membrane: a disc whose top face carries the fiducial dots and rim nodes as exact nodes, and\n"
-      "a finer patch under each indenter tip; heart patch: a slab under an ellipsoid cap.\n"
+      "a finer patch under each indenter tip, swept through the thickness in layers of prisms;\n"
+      "heart patch: a slab under an ellipsoid cap with a grid of tracked surface nodes.\n"
       "Lengths in mm. Node sets (rim, clamp, dots, top, bottom, indenter, tipK / tracked, base, top)\n"
       "go into the .vtu as point arrays \"set:<name>\" (index in the set, -1 outside).\n"
       "Example: beatsim mesh --scene membrane --set mesh.refine=1 -o membrane.vtu --surface skin.ply "
@@ -122,8 +124,8 @@ const Command command(30, [](CLI::App& root) {
                   "Membrane only: the paper's 47-node surface (dots + rim, Delaunay) as .ply/.obj/.off");
   cmd->add_option("--tetgen", args->tetgen, "Also write TetGen BASE.node and BASE.ele (zero-based)");
   cmd->add_option("--tip", args->tips,
-                  "Membrane only: indenter tip centre X,Y in mm (repeatable; default one tip at 0,0); "
-                  "node sets tip0, tip1, ...");
+                  "Membrane only: indenter tip centre X,Y in mm (repeatable; default one tip at 0,0; "
+                  "write negative ones as --tip=-10,5); node sets tip0, tip1, ...");
   cmd->add_flag("--stats", args->stats, "Print node/tet counts, dihedral angles, volume vs the exact solid");
   cmd->callback([args] { run(*args); });
 });
