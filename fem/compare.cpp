@@ -1,0 +1,130 @@
+#include "fem/compare.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include "fem/roark.hpp"
+#include "fem/study.hpp"
+
+namespace beatsim::fem {
+namespace {
+
+std::ofstream open_csv(const std::filesystem::path& p, const std::string& header) {
+  std::ofstream f(p);
+  if (!f) throw std::runtime_error(p.string() + ": cannot write");
+  f << std::setprecision(10) << header << "\n";
+  return f;
+}
+
+}  // namespace
+
+void run_compare(const mesh::Scene& scene, const CompareOptions& o, const std::filesystem::path& dir,
+                 const std::function<void(int, int, const std::string&)>& progress) {
+  if (scene.kind != mesh::SceneKind::membrane)
+    throw std::invalid_argument(scene.source.string() + ": compare needs a membrane scene");
+  std::vector<double> sweep = o.deflections;
+  if (sweep.empty())
+    for (int i = 0; i <= 10; ++i) sweep.push_back(0.5 * i);
+  for (double p : o.load_radii)
+    if (!(p >= 0 && p < scene.membrane.radius))
+      throw std::invalid_argument("--load-radii: " + std::to_string(p) + " mm is not in [0, radius)");
+  std::filesystem::create_directories(dir);
+  auto fd =
+      open_csv(dir / "force_deflection.csv",
+               "load_radius_mm,thickness_mm,tip_radius_mm,deflection_mm,force_fem_N,force_fem_rigid_tip_N,"
+               "force_roark_N");
+  auto st =
+      open_csv(dir / "stiffness.csv",
+               "load_radius_mm,thickness_mm,tip_radius_mm,nodes,k_pressure_N_per_mm,k_rigid_tip_N_per_mm,"
+               "k_roark_N_per_mm,pressure_over_roark,rigid_tip_over_roark,rigid_tip_over_pressure,"
+               "centre_deflection_error_percent,profile_error_percent");
+  auto pr = open_csv(
+      dir / "profiles.csv",
+      "load_radius_mm,thickness_mm,tip_radius_mm,x_mm,deflection_fem_mm_per_N,deflection_roark_mm_per_N");
+  auto cv = open_csv(dir / "convergence.csv",
+                     "order,refine,edge_length_mm,nodes,dofs,tets,centre_deflection_error_percent,"
+                     "profile_error_percent,seconds");
+  const int total = static_cast<int>(o.load_radii.size() * o.thicknesses.size() * o.tip_radii.size() +
+                                     o.convergence_orders.size() * o.convergence_refines.size());
+  int done = 0;
+  std::vector<StudyPoint> points;
+  for (double t : o.thicknesses)
+    for (double r : o.tip_radii)
+      for (double p : o.load_radii) {
+        std::ostringstream what;
+        what << "p = " << p << " mm, t = " << t << " mm, tip " << r << " mm";
+        if (progress) progress(done++, total, what.str());
+        const StudyPoint s = indentation_study(scene, p, t, r);
+        points.push_back(s);
+        const Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius, t};
+        for (double y : sweep)
+          fd << p << "," << t << "," << r << "," << y << "," << s.k_pressure * y << "," << s.k_rigid * y
+             << "," << roark_force_from_deflection(y, p, plate) << "\n";
+        st << p << "," << t << "," << r << "," << s.nodes << "," << s.k_pressure << "," << s.k_rigid << ","
+           << s.k_roark << "," << s.k_pressure / s.k_roark << "," << s.k_rigid / s.k_roark << ","
+           << s.k_rigid / s.k_pressure << "," << 100 * s.centre_error << "," << 100 * s.profile_error << "\n";
+        for (const auto& q : s.profile)
+          pr << p << "," << t << "," << r << "," << q.x_mm << "," << q.fem_mm_per_N << "," << q.roark_mm_per_N
+             << "\n";
+      }
+  std::vector<StudyPoint> conv;
+  std::vector<int> conv_refine;
+  for (int order : o.convergence_orders)
+    for (int refine : o.convergence_refines) {
+      mesh::Scene sc = scene;
+      sc.mesh.order = order;
+      sc.mesh.refine = refine;
+      if (progress)
+        progress(done++, total,
+                 "convergence: order " + std::to_string(order) + ", refine " + std::to_string(refine));
+      const StudyPoint s = indentation_study(sc, 0, scene.membrane.thickness, scene.mesh.indenter_radius);
+      conv.push_back(s);
+      conv_refine.push_back(refine);
+      cv << order << "," << refine << "," << scene.mesh.edge_length / std::pow(2.0, refine) << "," << s.nodes
+         << "," << s.dofs << "," << s.tets << "," << 100 * s.centre_error << "," << 100 * s.profile_error
+         << "," << s.seconds << "\n";
+    }
+  if (progress) progress(done, total, "done");
+
+  std::ofstream md(dir / "summary.md");
+  if (!md) throw std::runtime_error((dir / "summary.md").string() + ": cannot write");
+  md << std::fixed << std::setprecision(2);
+  md << "# FEM versus Roark (clamped membrane)\n\n"
+     << "E = " << scene.material.E << " MPa, nu = " << scene.material.nu << ", a = " << scene.membrane.radius
+     << " mm; mesh order " << scene.mesh.order << ", edge " << scene.mesh.edge_length << " mm / 2^"
+     << scene.mesh.refine << ". Roark: thin (Kirchhoff) plate, point load (paper eqs. 4.1, 4.2).\n\n"
+     << "| p (mm) | t (mm) | tip r (mm) | nodes | pressure/Roark | rigid tip/Roark | rigid/pressure | "
+        "centre defl. error (%) | profile error (%) |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : points)
+    md << "| " << s.load_radius << " | " << s.thickness << " | " << s.tip_radius << " | " << s.nodes << " | "
+       << s.k_pressure / s.k_roark << " | " << s.k_rigid / s.k_roark << " | " << s.k_rigid / s.k_pressure
+       << " | " << 100 * s.centre_error << " | " << 100 * s.profile_error << " |\n";
+  md << "\nStiffness ratios > 1: the FEM needs more force than Roark for the same deflection. The error "
+        "columns "
+        "compare the uniform-pressure FEM deflection with eq. 4.1 at the load centre and eq. 4.2 along x "
+        "(farther than 3 t from the load, relative to eq. 4.2's maximum).\n\n"
+     << "Why they differ: (1) a rigid flat tip holds a whole patch at the same deflection and, bonded, "
+        "cannot "
+        "tilt, so it also resists the plate's rotation under the load; off-centre the deflected shape under "
+        "the "
+        "tip is steeply sloped, so this constraint costs more (rigid/pressure grows with p and with the tip "
+        "radius); (2) 3-D elasticity adds transverse shear and local indentation that Kirchhoff theory "
+        "ignores "
+        "(more deflection, growing like (t/a)^2 ln(a/r) relative to bending, and faster off-centre where the "
+        "bending deflection (a^2-p^2)^2 shrinks); (3) a clamped 3-D rim face is not exactly Roark's clamped "
+        "edge.\n\n"
+     << "## Convergence (p = 0)\n\n| order | refine | nodes | dofs | centre error (%) | profile error (%) | "
+        "time (s) |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t k = 0; k < conv.size(); ++k) {
+    const StudyPoint& s = conv[k];
+    md << "| " << s.order << " | " << conv_refine[k] << " | " << s.nodes << " | " << s.dofs << " | "
+       << 100 * s.centre_error << " | " << 100 * s.profile_error << " | " << s.seconds << " |\n";
+  }
+  md << "\nTables: force_deflection.csv, stiffness.csv, profiles.csv, convergence.csv.\n";
+}
+
+}  // namespace beatsim::fem
