@@ -7,7 +7,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
 #include <regex>
 
@@ -16,10 +15,15 @@ namespace {
 
 bool is_printf_pattern(const std::string& p) { return std::regex_search(p, std::regex("%0?[0-9]*d")); }
 
+// Formats the one %d / %0Nd of the pattern by hand (no user-controlled printf format string).
 std::string format_index(const std::string& pattern, int i) {
-  char buf[4096];
-  std::snprintf(buf, sizeof buf, pattern.c_str(), i);  // NOLINT: pattern checked to hold one %d
-  return buf;
+  static const std::regex re("%(0?)([0-9]*)d");
+  std::smatch m;
+  if (!std::regex_search(pattern, m, re)) return pattern;
+  std::string num = std::to_string(i);
+  const size_t width = m[2].length() ? std::stoul(m[2]) : 0;
+  if (num.size() < width) num.insert(0, width - num.size(), m[1].length() ? '0' : ' ');
+  return m.prefix().str() + num + m.suffix().str();
 }
 
 bool is_video(const std::string& name) {
@@ -89,8 +93,8 @@ std::vector<std::string> expand_sequence(const std::string& pattern, bool contig
       std::vector<std::string> sorted;
       for (size_t k = 0; k < order.size(); ++k) {
         if (k > 0 && nums[order[k]] != nums[order[k - 1]] + 1)
-          throw ImageError(pattern + ": frame " + std::to_string(nums[order[k - 1]] + 1) + " is missing (after " +
-                           files[order[k - 1]] + ")");
+          throw ImageError(pattern + ": frame " + std::to_string(nums[order[k - 1]] + 1) +
+                           " is missing (after " + files[order[k - 1]] + ")");
         sorted.push_back(files[order[k]]);
       }
       files = sorted;
@@ -124,8 +128,8 @@ StereoSequence StereoSequence::pair(const std::string& left, const std::string& 
   s.left_files_ = expand_sequence(left);
   s.right_files_ = expand_sequence(right);
   if (s.left_files_.size() != s.right_files_.size())
-    throw ImageError(left + " has " + std::to_string(s.left_files_.size()) + " frames but " + right + " has " +
-                     std::to_string(s.right_files_.size()));
+    throw ImageError(left + " has " + std::to_string(s.left_files_.size()) + " frames but " + right +
+                     " has " + std::to_string(s.right_files_.size()));
   return s;
 }
 
@@ -155,7 +159,9 @@ bool StereoSequence::next(cv::Mat& left, cv::Mat& right) {
       cv::Mat a, b;
       const bool ga = left_video_.read(a), gb = right_video_.read(b);
       if (!ga && !gb) return false;
-      if (ga != gb) throw ImageError(describe() + ": one video ended at frame " + std::to_string(i) + ", the other did not");
+      if (ga != gb)
+        throw ImageError(describe() + ": one video ended at frame " + std::to_string(i) +
+                         ", the other did not");
       to_gray(a, left);
       to_gray(b, right);
       break;
@@ -163,7 +169,8 @@ bool StereoSequence::next(cv::Mat& left, cv::Mat& right) {
     case Kind::side_by_side: {
       if (!left_video_.read(buffer_)) return false;
       if (buffer_.cols % 2 != 0)
-        throw ImageError(left_name_ + ": side-by-side frame width " + std::to_string(buffer_.cols) + " is odd");
+        throw ImageError(left_name_ + ": side-by-side frame width " + std::to_string(buffer_.cols) +
+                         " is odd");
       const int half = buffer_.cols / 2;
       to_gray(buffer_(cv::Rect(0, 0, half, buffer_.rows)), left);
       to_gray(buffer_(cv::Rect(half, 0, half, buffer_.rows)), right);

@@ -37,7 +37,7 @@ class StereoSequence {
   // left/right size mismatch.
   bool next(cv::Mat& left, cv::Mat& right);
   int frame() const { return frame_; }  // index of the frame last returned (0-based)
-  std::string describe() const;          // what is read, for messages
+  std::string describe() const;         // what is read, for messages
 
  private:
   enum class Kind { images, videos, side_by_side } kind_ = Kind::images;

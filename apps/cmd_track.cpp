@@ -1,0 +1,146 @@
+// beatsim track: dot or correlation tracking of a stereo sequence to world-frame CSV.
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <regex>
+
+#include "apps/command.hpp"
+#include "mesh/make_mesh.hpp"
+#include "mesh/scene.hpp"
+#include "vision/dot_tracker.hpp"
+#include "vision/rectify.hpp"
+#include "vision/rig.hpp"
+#include "vision/sequence.hpp"
+#include "vision/ssd_tracker.hpp"
+
+namespace beatsim::app {
+namespace {
+
+struct TrackArgs {
+  std::string mode, rig, left, right, stereo_video, seed, output;
+  SceneArgs scene;
+  bool dark = false;
+};
+
+vision::StereoSequence open_sequence(const TrackArgs& a) {
+  if (!a.stereo_video.empty()) {
+    if (!a.left.empty() || !a.right.empty())
+      throw std::invalid_argument("--stereo-video excludes --left/--right");
+    return vision::StereoSequence::side_by_side(a.stereo_video);
+  }
+  if (a.left.empty() || a.right.empty())
+    throw std::invalid_argument("give --left and --right image sequences (or videos), or --stereo-video");
+  return vision::StereoSequence::pair(a.left, a.right);
+}
+
+void check_size(const cv::Mat& img, const vision::StereoRig& rig, const vision::StereoSequence& seq) {
+  if (img.cols != rig.image_width || img.rows != rig.image_height)
+    throw vision::ImageError(seq.describe() + ": frame " + std::to_string(seq.frame()) + " is " +
+                             std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                             " px but the rig is " + std::to_string(rig.image_width) + "x" +
+                             std::to_string(rig.image_height));
+}
+
+void run(const TrackArgs& a) {
+  const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
+  const std::string rig_file = a.rig.empty() ? scene.rig.string() : a.rig;
+  if (rig_file.empty()) throw std::invalid_argument("--rig: no rig file given and the scene names none");
+  const vision::StereoRig rig = vision::read_rig(rig_file);
+  const vision::Rectifier rect(rig);
+  vision::StereoSequence seq = open_sequence(a);
+  std::ofstream out(a.output);
+  if (!out) throw std::invalid_argument("-o " + a.output + ": cannot write");
+  out.precision(9);
+  cv::Mat left, right;
+  int frames = 0, valid = 0, total = 0;
+  if (a.mode == "dots") {
+    if (scene.kind != mesh::SceneKind::membrane)
+      throw std::invalid_argument(scene.source.string() +
+                                  ": dot tracking needs a membrane scene (the dot layout)");
+    const std::vector<int> node_ids = mesh::make_mesh(scene).set("dots");
+    if (node_ids.size() != scene.membrane.dots.size())
+      throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
+    vision::DotTrackerParams params;
+    if (a.dark) params.track.blob.polarity = vision::Polarity::dark;
+    vision::DotTracker tracker(rect, scene.membrane.dots, params);
+    out << "frame,node,x,y,z,valid\n";
+    while (seq.next(left, right)) {
+      check_size(left, rig, seq);
+      const vision::TrackedNodes& t = tracker.track(left, right);
+      for (size_t i = 0; i < t.points.size(); ++i) {
+        const auto& p = t.points[i];
+        out << seq.frame() << "," << node_ids[i] << "," << p.world.x() << "," << p.world.y() << ","
+            << p.world.z() << "," << (p.valid ? 1 : 0) << "\n";
+        valid += p.valid;
+        ++total;
+      }
+      ++frames;
+      std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
+    }
+  } else {
+    static const std::regex re("\\s*([-+0-9.eE]+)\\s*,\\s*([-+0-9.eE]+)\\s*");
+    std::smatch m;
+    if (!std::regex_match(a.seed, m, re))
+      throw std::invalid_argument("--seed '" + a.seed + "': expected U,V (a pixel of the first left image)");
+    const Eigen::Vector2d seed(std::stod(m[1]), std::stod(m[2]));
+    vision::SsdTracker tracker(rect);
+    out << "frame,x,y,z,valid\n";
+    while (seq.next(left, right)) {
+      check_size(left, rig, seq);
+      const vision::TrackedPoint& p =
+          seq.frame() == 0 ? tracker.init(left, right, seed) : tracker.track(left, right);
+      out << seq.frame() << "," << p.world.x() << "," << p.world.y() << "," << p.world.z() << ","
+          << (p.valid ? 1 : 0) << "\n";
+      valid += p.valid;
+      ++total;
+      ++frames;
+      std::cerr << "\rtrack ssd: frame " << seq.frame() << std::flush;
+    }
+  }
+  std::cerr << "\n";
+  if (frames == 0) throw vision::ImageError(seq.describe() + ": no frames");
+  std::printf("%d frames, %d of %d points valid; wrote %s\n", frames, valid, total, a.output.c_str());
+}
+
+void add_common(CLI::App& cmd, TrackArgs& a) {
+  cmd.add_option("--rig", a.rig, "Rig file (default: the scene's rig)");
+  cmd.add_option("--left", a.left, "Left images: printf pattern ('left_%04d.png'), glob, or a video");
+  cmd.add_option("--right", a.right, "Right images, the same way");
+  cmd.add_option("--stereo-video", a.stereo_video, "One side-by-side stereo video (left half | right half)");
+  cmd.add_option("-o,--output", a.output, "CSV to write")->required();
+  add_scene_options(cmd, a.scene);
+}
+
+const Command command(42, [](CLI::App& root) {
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* cmd = root.add_subcommand(
+      "track",
+      "Track a stereo sequence to world-frame 3-D points (mm), one CSV row per point and frame.\n"
+      "  dots: the membrane's fiducial dots (paper 3.3): blob centroids in the rectified images, identity\n"
+      "        from the scene's dot layout projected through the rig on the first frame, then followed\n"
+      "        with prediction and gating; stereo match along the scanline. CSV frame,node,x,y,z,valid\n"
+      "        (node = the mesh's node id of the dot). A lost dot is valid=0, never guessed.\n"
+      "  ssd:  one point by 20x20 SSD correlation (paper 3.4) from --seed U,V, a pixel of the first left\n"
+      "        image as recorded (not rectified). CSV frame,x,y,z,valid.\n"
+      "Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png' --right 'right_%04d.png' -o "
+      "tracks.csv");
+  cmd->require_subcommand(1);
+  CLI::App* dots = cmd->add_subcommand("dots", "Track the membrane's dots");
+  add_common(*dots, *args);
+  dots->add_flag("--dark", args->dark, "Dots darker than the membrane (default: brighter)");
+  dots->callback([args] {
+    args->mode = "dots";
+    run(*args);
+  });
+  CLI::App* ssd = cmd->add_subcommand("ssd", "Track one point by SSD correlation");
+  add_common(*ssd, *args);
+  ssd->add_option("--seed", args->seed, "U,V pixel of the first left image (original, not rectified)")
+      ->required();
+  ssd->callback([args] {
+    args->mode = "ssd";
+    run(*args);
+  });
+});
+
+}  // namespace
+}  // namespace beatsim::app
