@@ -56,6 +56,19 @@ TEST(TwinFloors, CalibrationRecoversTheRig) {
       "baseline "
       "%+.4f mm; rotation %.4f deg; stereo rms %.3f px; epipolar %.3f px\n",
       cal.views_used, 100 * fl, 100 * fly, 100 * fr, 100 * fry, db, dR, cal.rms_stereo, cal.epipolar_mean);
+  // The paper's extra extrinsic step: the board flat in the membrane plane, centred on the origin.
+  TwinChessboard flat = board;
+  flat.t = -Eigen::Vector3d((board.cols - 1) * board.square / 2, (board.rows - 1) * board.square / 2, 0);
+  const StereoImages world = renderer.render(ChessboardSurface(flat), 99);
+  const auto wl = (dir / "world_left.png").string(), wr = (dir / "world_right.png").string();
+  ASSERT_TRUE(cv::imwrite(wl, world.left) && cv::imwrite(wr, world.right));
+  StereoRig placed = est;
+  set_world_from_board(placed, wl, wr, BoardSpec::parse("9x6", board.square));
+  const double dRw = rotation_error_deg(placed.R_wl, truth.R_wl);
+  const double dtw = (placed.t_wl - truth.t_wl).norm();
+  std::printf("world frame from the flat board: rotation %.4f deg, camera position %.4f mm\n", dRw, dtw);
+  EXPECT_LT(dRw, 0.1);
+  EXPECT_LT(dtw, 0.5);
   for (double e : {fl, fly, fr, fry}) EXPECT_LT(std::abs(e), 0.002);
   EXPECT_LT(std::abs(db), 0.2);
   EXPECT_LT(dR, 0.1);
