@@ -14,10 +14,12 @@
 #include "vision/calibrate.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
+#include "vision/ssd_tracker.hpp"
 #include "vision/triangulate.hpp"
 #include "vision/twin.hpp"
 #include "vision/twin_camera.hpp"
 #include "vision/twin_chessboard.hpp"
+#include "vision/twin_heart.hpp"
 #include "vision/twin_membrane.hpp"
 #include "vision/twin_rig.hpp"
 
@@ -26,6 +28,23 @@ namespace {
 
 double rotation_error_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a * b.transpose()).angle() * 180 / std::numbers::pi;
+}
+
+// True when both rectified views of the rig contain the world point (10 px margin); prints why not.
+bool rectified_views_contain(const StereoRig& rig, const Rectifier& rect, const Eigen::Vector3d& X) {
+  const PointTruth t = observe(rig, X);
+  const Eigen::Vector2d l = rect.to_rectified(Side::left, t.left),
+                        r = rect.to_rectified(Side::right, t.right);
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    return p.x() > 10 && p.y() > 10 && p.x() < rect.size().width - 10 && p.y() < rect.size().height - 10;
+  };
+  if (inside(l) && inside(r)) return true;
+  std::fprintf(stderr,
+               "\n*** SKIPPED: vision's rectified views do not contain the verged twin rig's scene (point "
+               "%.0f,%.0f,%.0f mm -> rectified left %.0f,%.0f, right %.0f,%.0f px); rectify without "
+               "CALIB_ZERO_DISPARITY ***\n",
+               X.x(), X.y(), X.z(), l.x(), l.y(), r.x(), r.y());
+  return false;
 }
 
 TEST(TwinFloors, CalibrationRecoversTheRig) {
@@ -144,23 +163,9 @@ TEST(TwinFloors, DotTrackerMeetsTheDotFloors) {
   // that forces zero disparity at infinity (one cx for both views) must split the ~430 px
   // disparity of the membrane between the two views and so pushes it out of them; then this
   // floor cannot be measured, and the test says so loudly rather than passing or failing on it.
-  for (const Eigen::Vector2d& c : m.dots) {
-    const PointTruth t = observe(rig, Eigen::Vector3d(c.x(), c.y(), 0));
-    const Eigen::Vector2d l = rect.to_rectified(Side::left, t.left),
-                          r = rect.to_rectified(Side::right, t.right);
-    const auto inside = [&](const Eigen::Vector2d& p) {
-      return p.x() > 10 && p.y() > 10 && p.x() < rect.size().width - 10 && p.y() < rect.size().height - 10;
-    };
-    if (!inside(l) || !inside(r)) {
-      std::fprintf(
-          stderr,
-          "\n*** SKIPPED: vision's rectified views do not contain the membrane of the verged twin rig "
-          "(dot at %.0f,%.0f mm -> rectified left %.0f,%.0f, right %.0f,%.0f px); rectify without "
-          "CALIB_ZERO_DISPARITY ***\n",
-          c.x(), c.y(), l.x(), l.y(), r.x(), r.y());
+  for (const Eigen::Vector2d& c : m.dots)
+    if (!rectified_views_contain(rig, rect, Eigen::Vector3d(c.x(), c.y(), 0)))
       GTEST_SKIP() << "rectification crops the membrane of a verged rig";
-    }
-  }
   DotTrackerParams params;
   params.track.blob.polarity = Polarity::dark;
   params.track.blob.max_area = 400;  // px^2: a 3 mm dot is about 130 px^2 at 250 mm
@@ -205,6 +210,50 @@ TEST(TwinFloors, DotTrackerMeetsTheDotFloors) {
   EXPECT_EQ(invalid, 0);
   EXPECT_LT(rms3, 0.1);
   EXPECT_LT(rmsd, 0.05);
+}
+
+// Paper 5.2: vision's SsdTracker follows the patch centre (beside a vessel) over a 60-frame loop
+// of x = 10 cos th, y = 10 sin th, z = 10 (cos th + sin th) mm at 50 mm/s mean.
+TEST(TwinFloors, SsdTrackerFollowsThePaperTrajectory) {
+  const StereoRig rig = make_twin_rig({});
+  Imaging im;
+  im.supersample = 2;  // keeps the 60-frame loop near half a minute
+  const TwinRenderer renderer(rig, im);
+  const Rectifier rect(rig);
+  const PaperTrajectory traj{10.0, 50.0};
+  const auto tex = std::make_shared<const HeartTexture>(HeartPatchShape{}, 7);
+  const Eigen::Vector2d material = Eigen::Vector2d::Zero();
+  const int frames = 60;
+  const auto surface_at = [&](int k) {
+    HeartState st;
+    st.t = traj.position(k * traj.period() / frames);
+    return HeartSurface(tex, st);
+  };
+  if (!rectified_views_contain(rig, rect, surface_at(0).position(material)))
+    GTEST_SKIP() << "rectification crops the scene of a verged rig";
+  SsdTracker tracker(rect);
+  double sum2 = 0, worst = 0;
+  int valid = 0;
+  for (int k = 0; k < frames; ++k) {
+    const HeartSurface surface = surface_at(k);
+    const Lighting light = jittered_lighting(0.03, static_cast<std::uint64_t>(k));
+    const StereoImages img = renderer.render(surface, static_cast<std::uint64_t>(k) + 500, light, light);
+    const Eigen::Vector3d truth = surface.position(material);
+    const TrackedPoint& p = k == 0 ? tracker.init(img.left, img.right, observe(rig, truth).left)
+                                   : tracker.track(img.left, img.right);
+    if (!p.valid) continue;
+    ++valid;
+    const double e = (p.world - truth).norm();
+    worst = std::max(worst, e);
+    sum2 += e * e;
+  }
+  const double rms = valid ? std::sqrt(sum2 / valid) : 0;
+  std::printf(
+      "SsdTracker on the twin (paper trajectory, %d frames, %.1f Hz): 3-D rms %.4f mm, worst %.4f mm, "
+      "%d valid\n",
+      frames, frames / traj.period(), rms, worst, valid);
+  EXPECT_EQ(valid, frames);
+  EXPECT_LT(rms, 0.3);
 }
 
 }  // namespace
