@@ -4,6 +4,7 @@
 #include <memory>
 
 #include "apps/command.hpp"
+#include "apps/fem_stage.hpp"
 #include "fem/roark.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/session.hpp"
@@ -23,13 +24,16 @@ struct SessionArgs {
   double coupling = 3.0;
   std::string dropout;
   bool no_realtime = false;
+  std::string model = "fem";
+  int contact_nodes = 6;
 };
 
 void run(const SessionArgs& args) {
   const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
   if (scene.kind != mesh::SceneKind::membrane)
     throw std::invalid_argument(scene.source.string() +
-                                ": session runs the membrane only until the fem model is merged");
+                                ": session drives the membrane's clamp by a scripted beat; the heart patch "
+                                "needs the vision/twin stages, not merged yet");
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
   if (args.device == "phantom-sim") {
@@ -44,9 +48,21 @@ void run(const SessionArgs& args) {
   }
   const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
                          scene.membrane.thickness};
-  haptic::SyntheticMembrane model({.radius = scene.membrane.radius,
-                                   .centre_stiffness = fem::roark_force_from_deflection(1.0, 0.0, plate)},
-                                  haptic::beating_rim(scene.membrane.radius));
+  std::unique_ptr<haptic::ModelStage> stage;
+  if (args.model == "fem") {
+    std::cerr << "session: meshing and factorising the membrane...\n";
+    stage = std::make_unique<FemMembraneStage>(scene, haptic::beating_rim(scene.membrane.radius),
+                                               args.contact_nodes);
+  } else if (args.model == "synthetic") {
+    stage = std::make_unique<haptic::SyntheticMembrane>(
+        haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius,
+                                        .centre_stiffness = fem::roark_force_from_deflection(1.0, 0.0, plate),
+                                        .contact_nodes = std::max(3, args.contact_nodes)},
+        haptic::beating_rim(scene.membrane.radius));
+  } else {
+    throw std::invalid_argument("--model '" + args.model + "': expected fem or synthetic");
+  }
+  haptic::ModelStage& model = *stage;
   haptic::SessionConfig cfg;
   cfg.duration = args.duration;
   cfg.camera_rate = scene.rates.camera;
@@ -88,8 +104,9 @@ const Command command(60, [](CLI::App& root) {
       "contact nodes), haptics at the scene's haptic rate with SCHED_FIFO when permitted. Writes a\n"
       "per-tick CSV (time, stylus, proxy, contact, force N, model age s, timing) and a JSON summary\n"
       "(ticks_total, ticks_late: > 0.2 ms off deadline, ticks_missed: period > 2 ms, compute_us_p50,\n"
-      "compute_us_p999, force_max_N). Until the fem/vision branches are merged the model is a\n"
-      "Roark-scaled membrane stand-in and the boundary moves by a scripted beat.\n"
+      "compute_us_p999, force_max_N). The model is fem's FemModel of the scene (or a fast stand-in);\n"
+      "until the vision/twin branches are merged, frames are stamped by a stand-in and the clamp\n"
+      "moves by a scripted beat (1.2 Hz, 1.5 mm lift, 1 mm tilt).\n"
       "Devices: phantom-sim (simulated PHANToM 1.5A, a hand pressing and sliding every 4 s) or\n"
       "scripted:FILE (CSV t_s,x_mm,y_mm,z_mm).\n"
       "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
@@ -106,6 +123,12 @@ const Command command(60, [](CLI::App& root) {
                   "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
                   "watchdog; the last good model stays in force)");
   cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
+  cmd->add_option("--model", args->model,
+                  "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
+                  "membrane (fast stand-in)")
+      ->capture_default_str();
+  cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
+      ->capture_default_str();
   cmd->callback([args] { run(*args); });
 });
 

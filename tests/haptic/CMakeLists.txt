@@ -5,3 +5,7 @@ beatsim_test(NAME haptic_unit_tests LABEL unit
 beatsim_test(NAME haptic_runtime_tests LABEL unit
   SOURCES servo_loop_test.cpp
   DEPS beatsim::haptic)
+# The session's fem stage against a full FEM re-solve (meshes the membrane: integration).
+beatsim_test(NAME haptic_fem_tests LABEL integration
+  SOURCES fem_stage_test.cpp
+  DEPS beatsim::haptic beatsim::fem beatsim::mesh)
