@@ -26,6 +26,7 @@ struct SessionArgs {
   bool no_realtime = false;
   std::string model = "fem";
   int contact_nodes = 6;
+  double spin_us = 50;
 };
 
 void run(const SessionArgs& args) {
@@ -69,6 +70,7 @@ void run(const SessionArgs& args) {
   cfg.fem_rate = scene.rates.fem;
   cfg.servo.rate = scene.rates.haptic;
   cfg.servo.realtime = !args.no_realtime;
+  cfg.servo.spin_time = args.spin_us * 1e-6;
   cfg.servo.log_capacity = 1 << 15;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
   cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
@@ -126,6 +128,10 @@ const Command command(60, [](CLI::App& root) {
   cmd->add_option("--model", args->model,
                   "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
                   "membrane (fast stand-in)")
+      ->capture_default_str();
+  cmd->add_option("--spin-us", args->spin_us,
+                  "Busy-wait this long before each deadline instead of sleeping (absorbs wake-up "
+                  "latency; costs CPU), us")
       ->capture_default_str();
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
       ->capture_default_str();

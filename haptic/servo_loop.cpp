@@ -95,6 +95,14 @@ void ServoLoop::run(double duration, const std::atomic<bool>* stop) {
       }
     }
     double now = monotonic_seconds() - epoch;
+    if (now - deadline > period) {
+      // Overrun (the thread was descheduled): running the passed deadlines back to back would only
+      // send stale forces late. Skip to the next future deadline and count what was skipped.
+      const auto k = static_cast<std::uint64_t>((now - deadline) / period);
+      skipped_ += k;
+      i += k - 1;  // the loop's ++i moves to the first future deadline
+      continue;
+    }
     while (now < deadline) now = monotonic_seconds() - epoch;
     const double t0 = now;
 
@@ -141,8 +149,11 @@ TimingStats ServoLoop::stats() const {
   st.lateness_us_p999 = percentile(late_hist_, kLateBin, 0.999, st.ticks_total);
   st.lateness_us_max = late_max_;
   st.period_us_max = period_max_;
+  st.deadlines_skipped = skipped_;
+  // Over deadlines, not ticks: a skipped deadline is not on time.
+  const double deadlines = static_cast<double>(st.ticks_total + skipped_);
   st.within_fraction =
-      st.ticks_total ? 1.0 - static_cast<double>(late_) / static_cast<double>(st.ticks_total) : 0.0;
+      deadlines > 0 ? (static_cast<double>(st.ticks_total) - static_cast<double>(late_)) / deadlines : 0.0;
   st.force_max_N = force_max_;
   st.model_refreshes = refreshes_;
   st.log_dropped = ring_.dropped();

@@ -4,7 +4,8 @@
 // statistics say whether it did). Each tick: take the newest contact model if one was published,
 // read the device, run the pipeline, write the force, publish the contact feedback, push the
 // tick's record into the ring. It takes no lock, allocates nothing and does no I/O; run() sets up
-// everything before the first tick.
+// everything before the first tick. A wake-up more than a period late skips the passed deadlines
+// (counted in deadlines_skipped) instead of running them back to back.
 #pragma once
 
 #include <array>
@@ -40,7 +41,8 @@ struct TimingStats {
   double lateness_us_p999 = 0;  // of |start - deadline|
   double lateness_us_max = 0;
   double period_us_max = 0;
-  double within_fraction = 0;  // ticks started within +-0.2 ms
+  std::uint64_t deadlines_skipped = 0;  // deadlines passed while descheduled, not run
+  double within_fraction = 0;           // deadlines whose tick started within +-0.2 ms
   double force_max_N = 0;
   std::uint64_t model_refreshes = 0;
   std::uint64_t log_dropped = 0;
@@ -70,7 +72,7 @@ class ServoLoop {
   std::vector<std::uint32_t> compute_hist_;
   std::vector<std::uint32_t> late_hist_;
   std::atomic<std::uint64_t> ticks_{0};
-  std::uint64_t late_ = 0, missed_ = 0, refreshes_ = 0;
+  std::uint64_t late_ = 0, missed_ = 0, refreshes_ = 0, skipped_ = 0;
   double compute_max_ = 0, late_max_ = 0, period_max_ = 0, force_max_ = 0;
   std::array<char, 96> scheduling_{"not run"};
 };

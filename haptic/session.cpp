@@ -135,7 +135,11 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
       summary.solve_ms_max = std::max(summary.solve_ms_max, ms);
     }
   });
-  std::thread haptic([&] { loop.run(cfg.duration, &stop); });
+  std::atomic<bool> loop_done{false};
+  std::thread haptic([&] {
+    loop.run(cfg.duration, &stop);
+    loop_done = true;
+  });
   std::uint64_t contact_ticks = 0;
   auto drain = [&] {
     loop.log().drain([&](const HapticSample& s) {
@@ -145,7 +149,7 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
   };
   // The main thread is the logger and reports progress.
   double next_report = 1;
-  while (loop.ticks() < static_cast<std::uint64_t>(std::llround(cfg.duration * servo.rate))) {
+  while (!loop_done) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     drain();
     const double t = monotonic_seconds() - epoch;
@@ -195,6 +199,7 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"compute_us_max\": " << t.compute_us_max << ",\n"
       << "  \"force_max_N\": " << t.force_max_N << ",\n"
       << "  \"within_0_2ms_fraction\": " << t.within_fraction << ",\n"
+      << "  \"deadlines_skipped\": " << t.deadlines_skipped << ",\n"
       << "  \"lateness_us_p999\": " << t.lateness_us_p999 << ",\n"
       << "  \"lateness_us_max\": " << t.lateness_us_max << ",\n"
       << "  \"period_us_max\": " << t.period_us_max << ",\n"

@@ -208,7 +208,8 @@ TEST(ServoLoop, RealTimeRunAllocatesNothingAndCountsTicks) {
               static_cast<unsigned long long>(st.ticks_missed), st.compute_us_p50, st.compute_us_p999,
               st.scheduling.c_str());
   EXPECT_EQ(g_allocations.load(), 0u);
-  EXPECT_EQ(st.ticks_total, 1500u);
+  EXPECT_EQ(st.ticks_total + st.deadlines_skipped, 1500u);
+  EXPECT_GT(st.ticks_total, 1000u);
   EXPECT_GT(st.model_refreshes, 10u);
   std::size_t logged = 0;
   bool contact = false;
@@ -218,9 +219,9 @@ TEST(ServoLoop, RealTimeRunAllocatesNothingAndCountsTicks) {
     EXPECT_TRUE(x.force.allFinite());
     EXPECT_LE(x.force.norm(), dev.limits().peak_force + 1e-12);
   });
-  EXPECT_EQ(logged, 1500u);
+  EXPECT_EQ(logged, st.ticks_total);
   EXPECT_TRUE(contact);
-  EXPECT_EQ(dev.forces().size(), 1501u);  // every tick, and the final zero
+  EXPECT_EQ(dev.forces().size(), st.ticks_total + 1);  // every tick, and the final zero
 }
 
 TEST(ServoLoop, WatchdogZeroesTheForceWhenUpdatesStop) {
