@@ -90,6 +90,11 @@ void run(const SessionArgs& args) {
   const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr);
   if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
   const auto& t = s.timing;
+  if (s.solve_ms_mean > 1e3 / cfg.fem_rate)
+    std::cerr << "session: warning: model refreshes took " << s.solve_ms_mean
+              << " ms on average, longer than the " << 1e3 / cfg.fem_rate
+              << " ms FEM period; coarsen the mesh (--set mesh.edge_length=6) or use "
+              << "fewer --contact-nodes\n";
   std::cout << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " ("
             << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
             << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "

@@ -9,3 +9,5 @@ beatsim_test(NAME haptic_runtime_tests LABEL unit
 beatsim_test(NAME haptic_fem_tests LABEL integration
   SOURCES fem_stage_test.cpp
   DEPS beatsim::haptic beatsim::fem beatsim::mesh)
+beatsim_test(NAME haptic_cli_tests LABEL integration
+  SOURCES session_cli_test.cpp)

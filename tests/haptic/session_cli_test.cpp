@@ -1,0 +1,78 @@
+// `beatsim session` as a user meets it: a short headless run writes the per-tick CSV and the
+// summary JSON with the agreed keys; bad input exits 2 naming the option.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "tests/support/run_command.hpp"
+
+namespace beatsim::test {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(SessionCli, ShortRunWritesLogAndSummary) {
+  const auto dir = scratch_dir("session_cli");
+  const auto r =
+      run_beatsim("session --model synthetic --device phantom-sim --duration 1.5 --log '" +
+                  (dir / "ticks.csv").string() + "' --summary '" + (dir / "summary.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("session: "));
+  const std::string json = slurp(dir / "summary.json");
+  for (const char* key : {"\"ticks_total\"", "\"ticks_late\"", "\"ticks_missed\"", "\"compute_us_p50\"",
+                          "\"compute_us_p999\"", "\"force_max_N\"", "\"scheduling\""})
+    EXPECT_THAT(json, HasSubstr(key));
+  std::ifstream csv(dir / "ticks.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr("time_s,stylus_x_mm"));
+  EXPECT_THAT(header, HasSubstr("model_age_s"));
+  int rows = 0, contact = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    std::stringstream s(line);
+    std::string cell;
+    for (int i = 0; i < 8; ++i) std::getline(s, cell, ',');
+    contact += cell == "1";
+  }
+  // Rows = executed ticks (deadlines passed while descheduled are skipped and counted).
+  const auto pos = json.find("\"ticks_total\": ");
+  ASSERT_NE(pos, std::string::npos);
+  EXPECT_EQ(rows, std::stoi(json.substr(pos + 15)));
+  EXPECT_GT(rows, 1000);
+  EXPECT_GT(contact, 100);  // the simulated hand presses the membrane within the first second
+}
+
+TEST(SessionCli, ScriptedDeviceFromCsv) {
+  const auto dir = scratch_dir("session_cli_scripted");
+  std::ofstream(dir / "path.csv") << "t_s,x_mm,y_mm,z_mm\n0,0,0,5\n0.5,0,0,-2\n1,0,0,5\n";
+  const auto r =
+      run_beatsim("session --model synthetic --duration 1 --device 'scripted:" + (dir / "path.csv").string() +
+                  "' --summary '" + (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(slurp(dir / "s.json"), HasSubstr("\"device\": \"scripted\""));
+}
+
+TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
+  auto r = run_beatsim("session --device wand --duration 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--device"));
+  r = run_beatsim("session --model synthetic --duration -3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--duration"));
+  r = run_beatsim("session --model synthetic --device scripted:/nonexistent.csv --duration 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("nonexistent.csv"));
+}
+
+TEST(SessionCli, HelpTeaches) {
+  const auto r = run_beatsim("session --help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_THAT(r.out, HasSubstr("Example: beatsim session"));
+  EXPECT_THAT(r.out, HasSubstr("ticks_missed"));
+}
+
+}  // namespace
+}  // namespace beatsim::test
