@@ -90,6 +90,17 @@ void run(const ReplayArgs& a) {
     path.row(static_cast<Eigen::Index>(r)) = log.samples[i].stylus.transpose();
   viewer.set_path(path);
 
+  // Tracked points, when the session has them.
+  std::vector<double> dot_times;
+  std::vector<fs::path> dot_files;
+  if (fs::exists(fs::path(a.session) / "dots.pvd"))
+    for (const auto& [t, f] : render::read_pvd(fs::path(a.session) / "dots.pvd")) {
+      dot_times.push_back(t);
+      dot_files.push_back(f);
+    }
+  int dots_loaded = -1;
+  std::vector<std::uint8_t> valid;
+
   bool playing = true;
   double speed = a.speed;
   auto show = [&](double t) {
@@ -101,6 +112,17 @@ void run(const ReplayArgs& a) {
                                     ": the surface changed its vertex count or lost 'displacement'");
       track.loaded = f;
       viewer.set_surface(track.frame.points, track.frame.values.rowwise().norm());
+    }
+    if (!dot_files.empty()) {
+      const int df = static_cast<int>(render::frame_at(dot_times, t));
+      if (df != dots_loaded) {
+        const render::PolyFrame d = render::read_vtp(dot_files[static_cast<size_t>(df)], "valid");
+        valid.resize(static_cast<size_t>(d.points.rows()));
+        for (Eigen::Index i = 0; i < d.points.rows(); ++i)
+          valid[static_cast<size_t>(i)] = d.values(i, 0) != 0;
+        viewer.set_dots(d.points, valid);
+        dots_loaded = df;
+      }
     }
     const render::SessionSample& s = log.samples[render::frame_at(sample_times, t)];
     viewer.set_tool({true, s.stylus, s.proxy, s.force, s.contact});
@@ -169,7 +191,8 @@ const Command command(70, [](CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "replay",
       "Replay a recorded training session in the viewer: the tissue surface over time (coloured by\n"
-      "|u|, mm), the stylus path, stylus, proxy and force arrow (N), with the safe-force warning.\n"
+      "|u|, mm), tracked dots (red = lost), the stylus path, stylus, proxy and force arrow (N), with\n"
+      "the safe-force warning.\n"
       "Keys: space play/pause, Left/Right seek 1 s, Home/End, +/- speed, q quit. Off screen (under\n"
       "xvfb-run): --screenshot at --time, or the whole session as PNG --frames for a movie.\n"
       "A session is a directory with session.csv, meta.txt and surface.pvd (see render/session.hpp);\n"

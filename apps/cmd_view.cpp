@@ -53,6 +53,39 @@ Eigen::Vector3d stand_in_force(const render::Dent& d, const fem::Plate& plate) {
   return {0, 0, fem::roark_force_from_deflection(d.depth_mm, p, plate)};
 }
 
+// Rest positions of the tracked points: the membrane's fiducial dots, or the heart patch's
+// tracked grid (tracked_spacing) inside 90 % of its ellipse, on the dome.
+Eigen::MatrixX3d tracked_rest(const mesh::Scene& s) {
+  std::vector<Eigen::Vector3d> pts;
+  if (s.kind == mesh::SceneKind::membrane) {
+    for (const auto& d : s.membrane.dots) pts.emplace_back(d.x(), d.y(), 0.0);
+  } else {
+    const double A = s.heart.length / 2, B = s.heart.width / 2, h = s.heart.tracked_spacing;
+    for (double y = -std::floor(B / h) * h; y <= B; y += h)
+      for (double x = -std::floor(A / h) * h; x <= A; x += h) {
+        const double q = (x / A) * (x / A) + (y / B) * (y / B);
+        if (q < 0.81) pts.emplace_back(x, y, s.heart.dome_height * (1 - q));
+      }
+  }
+  Eigen::MatrixX3d m(static_cast<Eigen::Index>(pts.size()), 3);
+  for (size_t i = 0; i < pts.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
+  return m;
+}
+
+// The dots moved by the dent; a dot within 4 mm (in plan) of the stylus is hidden from the
+// cameras by the instrument and marked lost (a stand-in for the tracker's validity).
+void move_dots(const render::DentModel& dent, const render::Dent& d, const Eigen::Vector3d& stylus,
+               const Eigen::MatrixX3d& rest, Eigen::MatrixX3d& dots, std::vector<std::uint8_t>& valid) {
+  dots = rest;
+  valid.assign(static_cast<size_t>(rest.rows()), 1);
+  for (Eigen::Index i = 0; i < rest.rows(); ++i) {
+    const Eigen::Vector3d x = rest.row(i).transpose();
+    dots(i, 2) -= dent.depth_at(x, d);
+    if ((x.head<2>() - stylus.head<2>()).norm() < 4 && stylus.z() > dots(i, 2))
+      valid[static_cast<size_t>(i)] = 0;
+  }
+}
+
 std::string timestamp() {
   const std::time_t now = std::time(nullptr);
   char buf[32];
@@ -105,6 +138,9 @@ void run(const ViewArgs& a) {
                                                 {"force_model", "Roark oracle"}};
   Eigen::MatrixX3d positions;
   Eigen::VectorXd magnitude;
+  const Eigen::MatrixX3d dots_rest = tracked_rest(scene);
+  Eigen::MatrixX3d dots;
+  std::vector<std::uint8_t> valid;
 
   if (a.offscreen) {
     // Scripted press: one press over the duration; haptic samples at 1 kHz, frames at --fps.
@@ -135,13 +171,18 @@ void run(const ViewArgs& a) {
       const Eigen::Vector3d p = render::scripted_stylus(t, a.duration, top_z, a.depth);
       const render::Dent d = dent.apply(p, positions, magnitude);
       const Eigen::Vector3d force = stand_in_force(d, plate);
+      move_dots(dent, d, p, dots_rest, dots, valid);
       viewer.set_surface(positions, magnitude);
+      viewer.set_dots(dots, valid);
       viewer.set_tool({true, p, d.contact_flag ? d.contact - Eigen::Vector3d(0, 0, d.depth_mm) : p, force,
                        d.contact_flag});
       // No vision, FEM or haptic loop runs in a scripted off-screen press: their rates show "-".
       viewer.set_hud({std::nan(""), std::nan(""), std::nan(""),
                       "t " + std::to_string(t).substr(0, 5) + " s | scripted | stand-in dent, Roark force"});
-      if (rec) rec->add_surface(t, positions);
+      if (rec) {
+        rec->add_surface(t, positions);
+        rec->add_dots(t, dots, valid);
+      }
       if (volume) {
         Eigen::MatrixX3d vp;
         Eigen::VectorXd vm;
@@ -198,7 +239,9 @@ void run(const ViewArgs& a) {
     const render::Dent d = dent.apply(p, positions, magnitude);
     const Eigen::Vector3d force = stand_in_force(d, plate);
     const Eigen::Vector3d proxy = d.contact_flag ? d.contact - Eigen::Vector3d(0, 0, d.depth_mm) : p;
+    move_dots(dent, d, p, dots_rest, dots, valid);
     viewer.set_surface(positions, magnitude);
+    viewer.set_dots(dots, valid);
     viewer.set_tool({true, p, proxy, force, d.contact_flag});
     std::string status = std::string(tg.robust_collision ? "robust" : "paper") + " collision (stand-in) | " +
                          (tg.fem_force ? "FEM force (not merged: Roark)" : "Roark force");
@@ -215,6 +258,7 @@ void run(const ViewArgs& a) {
       const double t = std::chrono::duration<double>(now - start).count();
       rec->add_sample({t, p, proxy, force, d.contact_flag});
       rec->add_surface(t, positions);
+      rec->add_dots(t, dots, valid);
       ++recorded;
       status += " | REC";
     }
@@ -237,7 +281,8 @@ const Command command(60, [](CLI::App& root) {
       "warning appears above --safe-limit. Interactive: arrows, a/z and Ctrl+drag move the stylus;\n"
       "space pause, r reset, c collision, f force model, v record a session, q quit.\n"
       "STAND-IN until the FEM and mesh branches are merged: a structured preview mesh, a Gaussian\n"
-      "dent under the stylus and the Roark force (heart patch: a clamped disc of its half-width).\n"
+      "dent under the stylus and the Roark force (heart patch: a clamped disc of its half-width);\n"
+      "dots (white; red = lost) are the scene's dots moved by the dent, lost under the stylus.\n"
       "Off screen (under xvfb-run) a scripted press runs for --duration: --screenshot, PNG --frames\n"
       "for movies, --record a session (1 kHz samples), --vtk a .vtu/.pvd volume series.\n"
       "Example: xvfb-run -a beatsim view --scene membrane --offscreen --screenshot view.png");

@@ -54,11 +54,17 @@ Dent DentModel::apply(const Eigen::Vector3d& stylus, Eigen::MatrixX3d& positions
   // Every vertex moves (the bottom too: a thin membrane dents through), by the in-plane distance.
   for (Eigen::Index v = 0; v < n; ++v) {
     const double dx = surface_.vertices(v, 0) - d.contact.x(), dy = surface_.vertices(v, 1) - d.contact.y();
-    const double u = d.depth_mm * std::exp(-(dx * dx + dy * dy) * inv);
+    const double u = d.depth_mm * std::exp(-(dx * dx + dy * dy) * inv);  // = depth_at(vertex v, d)
     positions(v, 2) -= u;
     magnitude(v) = u;
   }
   return d;
+}
+
+double DentModel::depth_at(const Eigen::Vector3d& x, const Dent& d) const {
+  if (!d.contact_flag) return 0;
+  const double dx = x.x() - d.contact.x(), dy = x.y() - d.contact.y();
+  return d.depth_mm * std::exp(-(dx * dx + dy * dy) / (2 * width_ * width_));
 }
 
 Eigen::Vector3d scripted_stylus(double t, double period_s, double rest_top_z, double max_depth_mm) {

@@ -34,6 +34,9 @@ class DentModel {
   // probe() and the dented positions (#V by 3) and |u| (#V) written into preallocated outputs.
   Dent apply(const Eigen::Vector3d& stylus, Eigen::MatrixX3d& positions, Eigen::VectorXd& magnitude) const;
 
+  // The dent's displacement (mm, along z) at an arbitrary point x for a probed dent d.
+  double depth_at(const Eigen::Vector3d& x, const Dent& d) const;
+
   const Surface& surface() const { return surface_; }
 
  private:

@@ -70,6 +70,16 @@ TEST(RenderCli, RecordReplayReportRoundTrip) {
   const SessionLog log = read_session_log(s1);
   EXPECT_EQ(log.samples.size(), 1001u);
   EXPECT_EQ(read_pvd(s1 / "surface.pvd").size(), 11u);
+  // The membrane's 31 dots (paper 5.1) with their validity; some are lost under the stylus.
+  const auto dot_steps = read_pvd(s1 / "dots.pvd");
+  ASSERT_EQ(dot_steps.size(), 11u);
+  int lost = 0;
+  for (const auto& [t, file] : dot_steps) {
+    const PolyFrame d = read_vtp(file, "valid");
+    ASSERT_EQ(d.points.rows(), 31);
+    lost += static_cast<int>((d.values.array() == 0).count());
+  }
+  EXPECT_GT(lost, 0);
 
   r = run_beatsim("replay '" + s1.string() + "' --offscreen --width 320 --height 240 --fps 5 --frames '" +
                   (dir / "frames").string() + "' --time 0.5 --screenshot '" + (dir / "r.png").string() + "'");
