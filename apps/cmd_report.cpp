@@ -38,8 +38,10 @@ const Command command(80, [](CLI::App& root) {
       "limit (s), contact time (s), stylus path length (mm), plus force.png (force over time with the\n"
       "limit) and path.png (stylus path from above). Give two or more sessions to compare them in one\n"
       "table and overlaid plots. Prints the metrics as CSV. Plots need an X server (xvfb-run).\n"
+      "A SESSION is a session directory or a per-tick CSV file (also the haptic session --log).\n"
       "Example: xvfb-run -a beatsim report sessions/day1 sessions/day5 -o report --safe-limit 1.5");
-  cmd->add_option("SESSION", args->sessions, "Session directories (session.csv inside)")->required();
+  cmd->add_option("SESSION", args->sessions, "Session directories (session.csv inside) or CSV logs")
+      ->required();
   cmd->add_option("-o,--out", args->out, "Output directory")->required();
   cmd->add_option("--safe-limit", args->safe_limit, "Safe force on tissue, N")->capture_default_str();
   cmd->callback([args] { run(*args); });

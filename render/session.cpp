@@ -90,44 +90,70 @@ void SessionRecorder::close() {
   if (dots_) dots_->flush();
 }
 
-SessionLog read_session_log(const fs::path& dir) {
-  const fs::path file = dir / "session.csv";
+SessionLog read_session_log(const fs::path& path) {
+  // A session directory, or a per-tick CSV file itself (e.g. the haptic session's --log).
+  const bool is_file = fs::is_regular_file(path);
+  const fs::path dir = is_file ? (path.has_parent_path() ? path.parent_path() : fs::path(".")) : path;
+  const fs::path file = is_file ? path : path / "session.csv";
   std::ifstream in(file);
   if (!in)
-    throw std::invalid_argument(file.string() + ": no session log (is " + dir.string() +
+    throw std::invalid_argument(file.string() + ": no session log (is " + path.string() +
                                 " a session directory?)");
   SessionLog log;
-  log.dir = dir;
+  log.dir = is_file ? path : dir;
   std::string line;
-  if (!std::getline(in, line) || line != session_csv_header())
-    throw std::invalid_argument(file.string() + ":1: expected the header '" + session_csv_header() + "'");
+  if (!std::getline(in, line))
+    throw std::invalid_argument(file.string() + ":1: empty file, expected a header");
+  // Columns by name, so logs with more columns (haptic's depth_mm, requested_*, timing) read too.
+  std::vector<std::string> names;
+  {
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  }
+  static const char* kWanted[11] = {"t_s",        "stylus_x_mm", "stylus_y_mm", "stylus_z_mm",
+                                    "proxy_x_mm", "proxy_y_mm",  "proxy_z_mm",  "force_x_N",
+                                    "force_y_N",  "force_z_N",   "contact"};
+  int col[11];
+  for (int k = 0; k < 11; ++k) {
+    const auto it = std::find_if(names.begin(), names.end(), [&](const std::string& n) {
+      return n == kWanted[k] || (k == 0 && n == "time_s");
+    });
+    if (it == names.end())
+      throw std::invalid_argument(file.string() + ":1: the header has no column '" + kWanted[k] +
+                                  "' (expected " + session_csv_header() + ")");
+    col[k] = static_cast<int>(it - names.begin());
+  }
+  const size_t width = names.size();
   int lineno = 1;
   double last = -std::numeric_limits<double>::infinity();
+  std::vector<double> row(width);
   while (std::getline(in, line)) {
     ++lineno;
     if (line.empty()) continue;
     std::stringstream ss(line);
     std::string cell;
-    double v[11];
-    int n = 0;
+    size_t n = 0;
     while (std::getline(ss, cell, ',')) {
-      if (n >= 11) {
-        n = 12;  // too many columns
+      if (n >= width) {
+        n = width + 1;  // too many columns
         break;
       }
       size_t used = 0;
       try {
-        v[n] = std::stod(cell, &used);
+        row[n] = std::stod(cell, &used);
       } catch (const std::exception&) {
         used = 0;
       }
-      if (used == 0 || !std::isfinite(v[n]))
-        throw std::invalid_argument(file.string() + ":" + std::to_string(lineno) + ": column " +
-                                    std::to_string(n + 1) + " '" + cell + "' is not a finite number");
+      if (used == 0 || !std::isfinite(row[n]))
+        throw std::invalid_argument(file.string() + ":" + std::to_string(lineno) + ": column '" + names[n] +
+                                    "' value '" + cell + "' is not a finite number");
       ++n;
     }
-    if (n != 11)
-      throw std::invalid_argument(file.string() + ":" + std::to_string(lineno) + ": expected 11 columns");
+    if (n != width)
+      throw std::invalid_argument(file.string() + ":" + std::to_string(lineno) + ": expected " +
+                                  std::to_string(width) + " columns");
+    double v[11];
+    for (int k = 0; k < 11; ++k) v[k] = row[static_cast<size_t>(col[k])];
     if (!(v[0] > last))
       throw std::invalid_argument(file.string() + ":" + std::to_string(lineno) + ": time " +
                                   std::to_string(v[0]) + " is not after the previous row");
@@ -137,8 +163,9 @@ SessionLog read_session_log(const fs::path& dir) {
     log.samples.push_back({v[0], {v[1], v[2], v[3]}, {v[4], v[5], v[6]}, {v[7], v[8], v[9]}, v[10] == 1});
   }
   if (log.samples.empty()) throw std::invalid_argument(file.string() + ": the session has no samples");
-  std::ifstream meta(dir / "meta.txt");
-  for (int n = 1; std::getline(meta, line); ++n) {
+  std::ifstream meta;
+  if (!is_file) meta.open(dir / "meta.txt");  // a bare CSV has no meta
+  for (int n = 1; meta.is_open() && std::getline(meta, line); ++n) {
     if (line.empty() || line[0] == '#') continue;
     const auto colon = line.find(':');
     if (colon == std::string::npos)

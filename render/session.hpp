@@ -71,8 +71,10 @@ class SessionRecorder {
   int surface_frames_ = 0, dot_frames_ = 0;
 };
 
-// Reads session.csv and meta.txt of a session directory.
-SessionLog read_session_log(const std::filesystem::path& dir);
+// Reads session.csv and meta.txt of a session directory, or a CSV file given directly. Columns
+// are found by name (t_s or time_s, stylus_*, proxy_*, force_*, contact), so the haptic session's
+// per-tick log (haptic/session.cpp, with depth_mm, requested_*, timing columns) reads as well.
+SessionLog read_session_log(const std::filesystem::path& dir_or_csv);
 
 struct SessionMetrics {
   int samples = 0;

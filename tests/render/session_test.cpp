@@ -111,6 +111,32 @@ TEST(Session, BadLogsNameFileAndLine) {
   EXPECT_THROW(read_session_log(dir), std::invalid_argument);  // time going back
   write("0,0,0,0,0,0,0,0,0,0,2\n");
   EXPECT_THROW(read_session_log(dir), std::invalid_argument);  // contact not 0/1
+  std::ofstream(dir / "session.csv") << "t_s,stylus_x_mm\n0,1\n";
+  try {
+    read_session_log(dir);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stylus_y_mm"), std::string::npos) << e.what();
+  }
+}
+
+// The haptic session's per-tick log (haptic/session.cpp header), given as a file.
+TEST(Session, ReadsTheHapticLoopLog) {
+  const fs::path dir = test::scratch_dir("session_haptic_log");
+  std::ofstream(dir / "tick.csv")
+      << "time_s,stylus_x_mm,stylus_y_mm,stylus_z_mm,proxy_x_mm,proxy_y_mm,proxy_z_mm,contact,depth_mm,"
+         "force_x_N,force_y_N,force_z_N,requested_x_N,requested_y_N,requested_z_N,model_age_s,"
+         "model_sequence,watchdog,lateness_us,compute_us\n"
+      << "0.000000,0,0,5,0,0,5,0,0,0,0,0,0,0,0,-1,0,0,1.0,2.0\n"
+      << "0.001000,3,4,-1,3,4,0,1,1.0,0.1,0.2,0.9,0.1,0.2,0.9,0.01,3,0,1.5,2.5\n";
+  const SessionLog log = read_session_log(dir / "tick.csv");
+  ASSERT_EQ(log.samples.size(), 2u);
+  EXPECT_DOUBLE_EQ(log.samples[1].t, 0.001);
+  EXPECT_TRUE(log.samples[1].stylus.isApprox(Eigen::Vector3d(3, 4, -1)));
+  EXPECT_TRUE(log.samples[1].force.isApprox(Eigen::Vector3d(0.1, 0.2, 0.9)));
+  EXPECT_TRUE(log.samples[1].contact);
+  EXPECT_FALSE(log.samples[0].contact);
+  EXPECT_NEAR(session_metrics(log, 1).path_length_mm, std::sqrt(9 + 16 + 36), 1e-12);
 }
 
 }  // namespace
