@@ -21,8 +21,10 @@ struct Floor {
 
 // The floors of issue 7, checked and printed in the report.
 constexpr Floor kFloors[] = {
-    {"indentation.center_disp_rms_mm", 0.05, true, "5.1 centre node displacement, vision vs robot, RMS <= 0.05 mm"},
-    {"indentation.force_fem_rms_rel", 0.05, true, "5.1 FEM force from vision within 5 % RMS of the sensor (1-5 mm)"},
+    {"indentation.center_disp_rms_mm", 0.05, true,
+     "5.1 centre node displacement, vision vs robot, RMS <= 0.05 mm"},
+    {"indentation.force_fem_rms_rel", 0.05, true,
+     "5.1 FEM force from vision within 5 % RMS of the sensor (1-5 mm)"},
     {"trajectory.rms_mm", 0.3, true, "5.2 3-D tracking RMS <= 0.3 mm"},
     {"beating.rms_mm", 0.5, true, "beating: tracking RMS <= 0.5 mm"},
     {"beating.residual_ratio", 5.0, false, "beating: residual motion after prediction >= 5x smaller"},
@@ -57,12 +59,13 @@ void run(const experiments::Options& o) {
     const auto it = metrics.find(f.metric);
     const bool have = it != metrics.end() && std::isfinite(it->second);
     const bool met = have && (f.below ? it->second <= f.limit : it->second >= f.limit);
-    md << "| " << f.text << " | " << (have ? std::to_string(it->second) : "n/a") << " | " << (met ? "yes" : "**no**")
-       << " |\n";
+    md << "| " << f.text << " | " << (have ? std::to_string(it->second) : "n/a") << " | "
+       << (met ? "yes" : "**no**") << " |\n";
   }
   md << "\n" << sections << "All numbers: `metrics.json`.\n";
-  std::cout << "run: report " << (o.out / "report.md").string() << ", metrics " << (o.out / "metrics.json").string()
-            << " (" << std::fixed << std::setprecision(1) << seconds << " s)\n";
+  std::cout << "run: report " << (o.out / "report.md").string() << ", metrics "
+            << (o.out / "metrics.json").string() << " (" << std::fixed << std::setprecision(1) << seconds
+            << " s)\n";
 }
 
 const Command command(0, [](CLI::App& root) {

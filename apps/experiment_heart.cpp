@@ -2,6 +2,7 @@
 // (paper Fig. 11) with prediction of the target's motion, beyond the paper.
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -19,6 +20,8 @@
 
 namespace beatsim::app::experiments {
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 vision::HeartPatchShape shape_of(const mesh::Scene& scene) {
   if (scene.kind != mesh::SceneKind::heart_patch)
@@ -44,7 +47,8 @@ struct Track {
 template <class StateAt, class Reseed, class Observe>
 Track follow(const std::string& name, const vision::StereoRig& rig, const vision::Rectifier& rectifier,
              const Options& o, const std::shared_ptr<const vision::HeartTexture>& texture, StateAt&& state_at,
-             int frames, double fps, double occlude_from, double occlude_to, Reseed&& reseed, Observe&& observe) {
+             int frames, double fps, double occlude_from, double occlude_to, Reseed&& reseed,
+             Observe&& observe) {
   vision::Imaging imaging;
   imaging.supersample = o.supersample;
   const vision::TwinRenderer renderer(rig, imaging);
@@ -69,10 +73,10 @@ Track follow(const std::string& name, const vision::StereoRig& rig, const vision
     const auto seed = static_cast<std::uint64_t>(o.seed) * 100000 + static_cast<std::uint64_t>(i);
     const auto images = renderer.render(surface, seed, vision::jittered_lighting(0.03, seed),
                                         vision::jittered_lighting(0.03, seed + 7));
-    const vision::TrackedPoint& p = (i == 0 || lost)
-                                        ? tracker.init(images.left, images.right,
-                                                       left_pixel(rig, i == 0 ? truth : reseed(t)))
-                                        : tracker.track(images.left, images.right);
+    const vision::TrackedPoint& p =
+        (i == 0 || lost)
+            ? tracker.init(images.left, images.right, left_pixel(rig, i == 0 ? truth : reseed(t)))
+            : tracker.track(images.left, images.right);
     lost = false;
     tr.valid.push_back(p.valid);
     tr.sharpness.push_back(p.quality);
@@ -89,12 +93,14 @@ double tracking_rms(const Track& tr, int* valid_count = nullptr) {
   std::vector<double> e;
   for (size_t i = 0; i < tr.valid.size(); ++i)
     if (tr.valid[i])
-      e.push_back((tr.tracked.row(static_cast<Eigen::Index>(i)) - tr.truth.row(static_cast<Eigen::Index>(i))).norm());
+      e.push_back(
+          (tr.tracked.row(static_cast<Eigen::Index>(i)) - tr.truth.row(static_cast<Eigen::Index>(i))).norm());
   if (valid_count) *valid_count = static_cast<int>(e.size());
-  return e.empty() ? NAN : rms(e);
+  return e.empty() ? kNaN : rms(e);
 }
 
-void write_track_csv(const std::filesystem::path& file, const Track& tr, const Eigen::MatrixX3d* predicted = nullptr) {
+void write_track_csv(const std::filesystem::path& file, const Track& tr,
+                     const Eigen::MatrixX3d* predicted = nullptr) {
   std::ofstream csv(file);
   csv.precision(8);
   csv << "time_s,tracked_x_mm,tracked_y_mm,tracked_z_mm,true_x_mm,true_y_mm,true_z_mm,valid,sharpness";
@@ -111,7 +117,8 @@ void write_track_csv(const std::filesystem::path& file, const Track& tr, const E
 }
 
 // The tracked point as a .pvd series of one-point .vtp files, with true timestamps.
-std::filesystem::path write_track_pvd(const std::filesystem::path& dir, const std::string& stem, const Track& tr) {
+std::filesystem::path write_track_pvd(const std::filesystem::path& dir, const std::string& stem,
+                                      const Track& tr) {
   render::PvdSeries pvd(dir / (stem + ".pvd"));
   for (size_t i = 0; i < tr.time.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
@@ -132,7 +139,8 @@ std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which)
   std::filesystem::path file = which;
   if (which == "uestc-invivo" || which == "uestc-phantom") {
     const char* env = std::getenv("BEATSIM_DATA");
-    const std::filesystem::path data = env ? env : std::filesystem::path(mesh::assets_dir()) / ".." / ".." / "shared" / "data";
+    const std::filesystem::path data =
+        env ? env : std::filesystem::path(mesh::assets_dir()) / ".." / ".." / "shared" / "data";
     file = data / "heart_motion_3d_trajectories_uestc" /
            (which == "uestc-invivo" ? "measuresInvivo.csv" : "measuresPhantom.csv");
   }
@@ -148,7 +156,8 @@ std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which)
     std::string cell;
     double v[4];
     for (double& x : v) {
-      if (!std::getline(ss, cell, ',')) throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + " is short");
+      if (!std::getline(ss, cell, ','))
+        throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + " is short");
       x = std::stod(cell);
     }
     p.emplace_back(v[1], v[2], v[3]);
@@ -189,7 +198,8 @@ Result trajectory(const Options& o) {
         s.t = traj.position(t);
         return s;
       },
-      frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); }, [](double, const Eigen::Vector3d&) {});
+      frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); },
+      [](double, const Eigen::Vector3d&) {});
   int valid = 0;
   const double err = tracking_rms(tr, &valid);
   Result r;
@@ -202,11 +212,12 @@ Result trajectory(const Options& o) {
   md << "## Experiment 5.2: tracking a point in 3-D\n\n"
      << "The textured foam heart patch moves on x = 10 cos t, y = 10 sin t, z = 10 (cos t + sin t) mm at "
      << traj.speed << " mm/s; the SSD tracker (20 x 20 template, scanline search) follows the vessel at the "
-     << "patch centre over " << frames << " frames.\n\n- 3-D tracking RMS error: " << err << " mm (" << valid << "/"
-     << frames << " frames valid)\n";
+     << "patch centre over " << frames << " frames.\n\n- 3-D tracking RMS error: " << err << " mm (" << valid
+     << "/" << frames << " frames valid)\n";
   if (o.charts) {
     Eigen::MatrixX3d commanded = tr.truth;
-    const auto files = render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, commanded, tr.valid);
+    const auto files =
+        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, commanded, tr.valid);
     for (const auto& f : files) {
       md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
       r.files.push_back(f);
@@ -238,8 +249,9 @@ Result beating(const Options& o) {
   if (o.motion == "synthetic") {
     const vision::BeatingMotion beat;
     state_at = [beat, shape](double t) { return beat.state(shape, t); };
-    motion_text = "a pulsatile beating heart (" + std::to_string(beat.heart_rate) + " Hz with harmonics, respiration " +
-                  std::to_string(beat.respiration_rate) + " Hz, bulging and drifting)";
+    motion_text = "a pulsatile beating heart (" + std::to_string(beat.heart_rate) +
+                  " Hz with harmonics, respiration " + std::to_string(beat.respiration_rate) +
+                  " Hz, bulging and drifting)";
   } else {
     const auto path = recorded_motion(o.motion);
     state_at = [path](double t) {
@@ -247,7 +259,8 @@ Result beating(const Options& o) {
       s.t = path(t);
       return s;
     };
-    motion_text = "recorded heart-surface motion '" + o.motion + "' (UESTC, assumed 25 fps) as a rigid motion";
+    motion_text =
+        "recorded heart-surface motion '" + o.motion + "' (UESTC, assumed 25 fps) as a rigid motion";
   }
   progress(kName, std::to_string(frames) + " frames at " + std::to_string(fps) + " fps of " + motion_text);
 
@@ -255,7 +268,8 @@ Result beating(const Options& o) {
   vision::MotionPredictor live;
   const Track tr = follow(
       kName, rig, rectifier, o, texture, state_at, frames, fps, occlude_from, occlude_to,
-      [&](double t) { return live.predict(t); }, [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
+      [&](double t) { return live.predict(t); },
+      [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
 
   int valid = 0;
   const double err = tracking_rms(tr, &valid);
@@ -291,13 +305,15 @@ Result beating(const Options& o) {
      << " fps; an instrument hides the target from " << occlude_from << " s to " << occlude_to
      << " s and the tracker is re-seeded from the prediction.\n\n"
      << "- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frames << " frames valid)\n"
-     << "- motion of the target: " << st.raw_rms_mm << " mm RMS; residual in the stabilised frame (prediction "
+     << "- motion of the target: " << st.raw_rms_mm
+     << " mm RMS; residual in the stabilised frame (prediction "
      << "one frame ahead, after " << warmup << " s): " << st.residual_rms_mm << " mm RMS, " << st.ratio
      << "x smaller\n- over the occlusion the prediction is off by " << st.occluded_rms_mm << " mm RMS ("
-     << st.occluded << " frames)\n- estimated heart rate " << st.heart_hz << " Hz, respiration " << st.respiration_hz
-     << " Hz\n";
+     << st.occluded << " frames)\n- estimated heart rate " << st.heart_hz << " Hz, respiration "
+     << st.respiration_hz << " Hz\n";
   if (o.charts) {
-    const auto files = render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid);
+    const auto files =
+        render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid);
     for (const auto& f : files) {
       md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
       r.files.push_back(f);
@@ -311,12 +327,13 @@ Result beating(const Options& o) {
         residual[0].y.push_back((predicted.row(i) - tr.truth.row(i)).norm());
       }
     const auto png = dir / "stabilised_residual.png";
-    render::write_xy_chart(png, {"Residual motion in the stabilised frame", "time (s)", "residual (mm)"}, residual);
+    render::write_xy_chart(png, {"Residual motion in the stabilised frame", "time (s)", "residual (mm)"},
+                           residual);
     md << "![residual](" << kName << "/" << png.filename().string() << ")\n";
     r.files.push_back(png);
   }
-  md << "\nTable: `" << kName << "/beating.csv` (tracked, true and predicted positions); ParaView series: `" << kName
-     << "/beating.pvd`.\n\n";
+  md << "\nTable: `" << kName << "/beating.csv` (tracked, true and predicted positions); ParaView series: `"
+     << kName << "/beating.pvd`.\n\n";
   r.report = md.str();
   return r;
 }

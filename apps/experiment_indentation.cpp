@@ -5,6 +5,7 @@
 // estimators) and Roark turn the tracked displacements into forces.
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -30,6 +31,8 @@
 namespace beatsim::app::experiments {
 namespace {
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 constexpr const char* kName = "indentation";
 
 // ATI Gamma SI-65-5: Fz resolution 1/80 N; noise of about half a count.
@@ -45,10 +48,10 @@ struct LoadCase {
 };
 
 struct Row {
-  double robot = 0, vision = NAN, truth = NAN, sensor = 0, fem = NAN, fem_reg = NAN, roark = NAN;
-  Eigen::Vector2d located = Eigen::Vector2d::Constant(NAN);
+  double robot = 0, vision = kNaN, truth = kNaN, sensor = 0, fem = kNaN, fem_reg = kNaN, roark = kNaN;
+  Eigen::Vector2d located = Eigen::Vector2d::Constant(kNaN);
   int valid = 0;
-  double dot_rms = NAN, disp_rms = NAN;  // twin only: 3-D error of dots, and of their displacements
+  double dot_rms = kNaN, disp_rms = kNaN;  // twin only: 3-D error of dots, and of their displacements
 };
 
 // Reads "frame,<column>" CSVs of recorded runs (robot deflection, sensor force).
@@ -69,9 +72,11 @@ std::vector<double> read_column_csv(const std::string& file, const std::string& 
         throw std::invalid_argument("frame out of order");
       values.push_back(std::stod(line.substr(comma + 1)));
     } catch (const std::logic_error&) {
-      throw std::invalid_argument(file + ": line " + std::to_string(n) + ": expected 'frame,value' with frames 0, 1, ...");
+      throw std::invalid_argument(file + ": line " + std::to_string(n) +
+                                  ": expected 'frame,value' with frames 0, 1, ...");
     }
-    if (!std::isfinite(values.back())) throw std::invalid_argument(file + ": line " + std::to_string(n) + ": not finite");
+    if (!std::isfinite(values.back()))
+      throw std::invalid_argument(file + ": line " + std::to_string(n) + ": not finite");
   }
   return values;
 }
@@ -81,7 +86,8 @@ std::vector<double> read_column_csv(const std::string& file, const std::string& 
 Result indentation(const Options& o) {
   const mesh::Scene scene = mesh::load_scene(o.scene.empty() ? "membrane" : o.scene, o.overrides);
   if (scene.kind != mesh::SceneKind::membrane)
-    throw std::invalid_argument(scene.source.string() + ": the indentation experiment needs a membrane scene");
+    throw std::invalid_argument(scene.source.string() +
+                                ": the indentation experiment needs a membrane scene");
   const bool recorded = !o.left.empty();
   const vision::StereoRig rig = vision::read_rig(recorded && !o.rig.empty() ? o.rig : scene.rig.string());
   const auto& g = scene.membrane;
@@ -102,7 +108,8 @@ Result indentation(const Options& o) {
     if (est.nodes.row(n).head<2>().norm() < g.radius - 1.0) candidates.push_back(n);
   const fem::ForceEstimator estimator(clamped, dot_nodes, candidates);
   Eigen::MatrixX2d dots_xy(static_cast<Eigen::Index>(g.dots.size()), 2);
-  for (size_t k = 0; k < g.dots.size(); ++k) dots_xy.row(static_cast<Eigen::Index>(k)) = g.dots[k].transpose();
+  for (size_t k = 0; k < g.dots.size(); ++k)
+    dots_xy.row(static_cast<Eigen::Index>(k)) = g.dots[k].transpose();
 
   const vision::Rectifier rectifier(rig);
   std::vector<LoadCase> cases{{"centre", {0, 0}}};
@@ -120,7 +127,8 @@ Result indentation(const Options& o) {
 
   std::ofstream csv(dir / "indentation.csv");
   csv << "load_case,load_x_mm,load_y_mm,step,robot_deflection_mm,vision_deflection_mm,true_deflection_mm,"
-         "force_sensor_N,force_fem_N,force_fem_regularised_N,force_roark_N,located_x_mm,located_y_mm,dots_valid,"
+         "force_sensor_N,force_fem_N,force_fem_regularised_N,force_roark_N,located_x_mm,located_y_mm,dots_"
+         "valid,"
          "dot_position_rms_mm,dot_displacement_rms_mm\n";
   csv.precision(8);
 
@@ -151,7 +159,11 @@ Result indentation(const Options& o) {
       for (double d = 0; d <= 5.0 + 1e-9; d += step) robot_steps.push_back(d);
     }
 
-    vision::DotTracker tracker(rectifier, g.dots);
+    // The membrane's dots are dark on light rubber, about 130 px^2 at 250 mm with the default rig.
+    vision::DotTrackerParams dot_params;
+    dot_params.track.blob.polarity = vision::Polarity::dark;
+    dot_params.track.blob.max_area = 400;
+    vision::DotTracker tracker(rectifier, g.dots, dot_params);
     vision::Imaging imaging;
     imaging.supersample = o.supersample;
     std::unique_ptr<vision::TwinRenderer> renderer;
@@ -167,15 +179,16 @@ Result indentation(const Options& o) {
           best = static_cast<int>(k);
       return best;
     }();
-    const bool dot_under_tip = (g.dots[static_cast<size_t>(centre_dot)] - lc.centre).norm() < scene.mesh.indenter_radius;
+    const bool dot_under_tip =
+        (g.dots[static_cast<size_t>(centre_dot)] - lc.centre).norm() < scene.mesh.indenter_radius;
 
     for (int i = 0;; ++i) {
       Row row;
       std::vector<Eigen::Vector3d> truth_dots;
       if (recorded) {
         if (!frames->next(left, right)) break;
-        row.robot = i < static_cast<int>(robot_steps.size()) ? robot_steps[static_cast<size_t>(i)] : NAN;
-        row.sensor = i < static_cast<int>(sensor_steps.size()) ? sensor_steps[static_cast<size_t>(i)] : NAN;
+        row.robot = i < static_cast<int>(robot_steps.size()) ? robot_steps[static_cast<size_t>(i)] : kNaN;
+        row.sensor = i < static_cast<int>(sensor_steps.size()) ? sensor_steps[static_cast<size_t>(i)] : kNaN;
       } else {
         if (i >= static_cast<int>(robot_steps.size())) break;
         row.robot = robot_steps[static_cast<size_t>(i)];
@@ -184,7 +197,9 @@ Result indentation(const Options& o) {
         vision::TwinMembrane m;
         m.radius = g.radius;
         m.dots = g.dots;
-        m.displacement = [field, delta](double x, double y) { return Eigen::Vector3d(delta * (*field)(x, y)); };
+        m.displacement = [field, delta](double x, double y) {
+          return Eigen::Vector3d(delta * (*field)(x, y));
+        };
         const vision::MembraneSurface surface(m);
         truth_dots = surface.dot_positions();
         const auto seed = static_cast<std::uint64_t>(o.seed) * 1000 + static_cast<std::uint64_t>(i);
@@ -209,9 +224,11 @@ Result indentation(const Options& o) {
         d.row(k) = (p.world - rest.row(k).transpose()).transpose();
         row.valid += valid[static_cast<size_t>(k)];
         if (!truth_dots.empty() && p.valid) {
-          const Eigen::Vector3d truth_rest(g.dots[static_cast<size_t>(k)].x(), g.dots[static_cast<size_t>(k)].y(), 0);
+          const Eigen::Vector3d truth_rest(g.dots[static_cast<size_t>(k)].x(),
+                                           g.dots[static_cast<size_t>(k)].y(), 0);
           pos_err.push_back((p.world - truth_dots[static_cast<size_t>(k)]).norm());
-          disp_err.push_back((d.row(k).transpose() - (truth_dots[static_cast<size_t>(k)] - truth_rest)).norm());
+          disp_err.push_back(
+              (d.row(k).transpose() - (truth_dots[static_cast<size_t>(k)] - truth_rest)).norm());
         }
       }
       if (!pos_err.empty()) row.dot_rms = rms(pos_err), row.disp_rms = rms(disp_err);
@@ -234,13 +251,14 @@ Result indentation(const Options& o) {
           driven.state().u.data(), est.node_count(), 3);
       render::write_vtu(dir / vtu, est, fields);
       pvd.add(static_cast<double>(i), vtu);  // the robot holds each step for 1 s
-      progress(kName, "load " + lc.name + ": step " + std::to_string(i) + " robot " + std::to_string(row.robot) +
-                          " mm, vision " + std::to_string(row.vision) + " mm, sensor " + std::to_string(row.sensor) +
-                          " N, FEM " + std::to_string(row.fem) + " N, regularised " + std::to_string(row.fem_reg) +
-                          " N, Roark " + std::to_string(row.roark) + " N");
+      progress(kName, "load " + lc.name + ": step " + std::to_string(i) + " robot " +
+                          std::to_string(row.robot) + " mm, vision " + std::to_string(row.vision) +
+                          " mm, sensor " + std::to_string(row.sensor) + " N, FEM " + std::to_string(row.fem) +
+                          " N, regularised " + std::to_string(row.fem_reg) + " N, Roark " +
+                          std::to_string(row.roark) + " N");
       csv << lc.name << "," << lc.centre.x() << "," << lc.centre.y() << "," << i << "," << row.robot << ","
-          << row.vision << "," << row.truth << "," << row.sensor << "," << row.fem << "," << row.fem_reg << ","
-          << row.roark << "," << row.located.x() << "," << row.located.y() << "," << row.valid << ","
+          << row.vision << "," << row.truth << "," << row.sensor << "," << row.fem << "," << row.fem_reg
+          << "," << row.roark << "," << row.located.x() << "," << row.located.y() << "," << row.valid << ","
           << row.dot_rms << "," << row.disp_rms << "\n";
     }
     pvd.flush();
@@ -250,7 +268,8 @@ Result indentation(const Options& o) {
     // forces relative to the sensor over the 1-5 mm steps.
     std::vector<double> disp_err, fem_rel, reg_rel, roark_rel, dot_rms, disp_rms;
     for (const Row& r : rows) {
-      if (dot_under_tip && std::isfinite(r.vision) && std::isfinite(r.robot)) disp_err.push_back(r.vision - r.robot);
+      if (dot_under_tip && std::isfinite(r.vision) && std::isfinite(r.robot))
+        disp_err.push_back(r.vision - r.robot);
       if (std::isfinite(r.dot_rms)) dot_rms.push_back(r.dot_rms), disp_rms.push_back(r.disp_rms);
       if (!(r.robot >= 1.0 - 1e-9) || !(std::abs(r.sensor) > 0)) continue;
       fem_rel.push_back(std::isfinite(r.fem) ? (r.fem - r.sensor) / r.sensor : 1.0);
@@ -277,10 +296,11 @@ Result indentation(const Options& o) {
     md << "### Load " << lc.name << " at (" << lc.centre.x() << ", " << lc.centre.y() << ") mm\n\n";
     if (!disp_err.empty())
       md << "- centre node displacement, vision vs robot: RMS " << rms(disp_err) << " mm\n";
-    md << "- force RMS error relative to the sensor (1-5 mm): FEM " << 100 * rms(fem_rel) << " %, FEM regularised "
-       << 100 * rms(reg_rel) << " %, Roark " << 100 * rms(roark_rel) << " %\n";
+    md << "- force RMS error relative to the sensor (1-5 mm): FEM " << 100 * rms(fem_rel)
+       << " %, FEM regularised " << 100 * rms(reg_rel) << " %, Roark " << 100 * rms(roark_rel) << " %\n";
     if (!dot_rms.empty())
-      md << "- dots: 3-D position RMS " << rms(dot_rms) << " mm, displacement RMS " << rms(disp_rms) << " mm\n";
+      md << "- dots: 3-D position RMS " << rms(dot_rms) << " mm, displacement RMS " << rms(disp_rms)
+         << " mm\n";
     if (!recorded) md << "- reference (finer mesh, rigid tip) stiffness " << k_ref << " N/mm\n";
 
     if (o.charts) {
@@ -297,12 +317,12 @@ Result indentation(const Options& o) {
       const auto fig7 = dir / ("figure7_" + lc.name + ".png");
       std::vector<double> index(rows.size());
       for (size_t k = 0; k < rows.size(); ++k) index[k] = static_cast<double>(k);
-      render::write_xy_chart(fig6,
-                             {"Centre node displacement (paper Fig. 6), load " + lc.name, "step",
-                              "displacement (mm)"},
-                             {{"robot kinematics", index, robot, render::SeriesStyle::line, {}},
-                              {"vision", index, vision_d, render::SeriesStyle::points, {}}});
-      render::write_xy_chart(fig7, {"Force (paper Fig. 7), load " + lc.name, "robot deflection (mm)", "force (N)"},
+      render::write_xy_chart(
+          fig6, {"Centre node displacement (paper Fig. 6), load " + lc.name, "step", "displacement (mm)"},
+          {{"robot kinematics", index, robot, render::SeriesStyle::line, {}},
+           {"vision", index, vision_d, render::SeriesStyle::points, {}}});
+      render::write_xy_chart(fig7,
+                             {"Force (paper Fig. 7), load " + lc.name, "robot deflection (mm)", "force (N)"},
                              {{"force sensor", robot, sensor, render::SeriesStyle::points, {}},
                               {"FEM from vision", robot, fem_f, render::SeriesStyle::line, {}},
                               {"FEM regularised from vision", robot, reg_f, render::SeriesStyle::line, {}},

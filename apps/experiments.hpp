@@ -18,8 +18,8 @@ struct Options {
   bool quick = false;                  // shortened run (integration tests): fewer steps and frames
   int supersample = 2;                 // twin anti-aliasing, samples per pixel side
   unsigned seed = 1;
-  bool charts = true;                  // PNG charts (need VTK and an X server)
-  std::string motion = "synthetic";    // beating: synthetic | uestc-invivo | uestc-phantom | FILE.csv
+  bool charts = true;                // PNG charts (need VTK and an X server)
+  std::string motion = "synthetic";  // beating: synthetic | uestc-invivo | uestc-phantom | FILE.csv
   // Recorded frames in place of the twin (see README, "Real data").
   std::string left, right, rig, sensor_csv, robot_csv;
 };

@@ -27,8 +27,10 @@ TopFaceGrid::TopFaceGrid(const mesh::TetMesh& mesh, const Eigen::VectorXd& u, do
                          double spacing, const std::string& face_set)
     : h_(half_extent), spacing_(spacing) {
   if (!(half_extent > 0 && spacing > 0 && half_extent / spacing < 4000))
-    throw std::invalid_argument("TopFaceGrid: half extent and spacing must be positive, at most 8000 points a side");
-  if (u.size() != 3 * mesh.node_count()) throw std::invalid_argument("TopFaceGrid: u must hold 3 values per node");
+    throw std::invalid_argument(
+        "TopFaceGrid: half extent and spacing must be positive, at most 8000 points a side");
+  if (u.size() != 3 * mesh.node_count())
+    throw std::invalid_argument("TopFaceGrid: u must hold 3 values per node");
   const std::vector<int>& set = mesh.set(face_set);
   const std::unordered_set<int> on_face(set.begin(), set.end());
   n_ = static_cast<int>(std::floor(2 * h_ / spacing_)) + 1;
@@ -73,7 +75,8 @@ TopFaceGrid::TopFaceGrid(const mesh::TetMesh& mesh, const Eigen::VectorXd& u, do
         }
     }
   }
-  if (covered_ == 0) throw std::invalid_argument("TopFaceGrid: node set '" + face_set + "' covers no grid point");
+  if (covered_ == 0)
+    throw std::invalid_argument("TopFaceGrid: node set '" + face_set + "' covers no grid point");
 }
 
 Eigen::Vector3d TopFaceGrid::operator()(double x, double y) const {

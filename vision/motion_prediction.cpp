@@ -114,8 +114,16 @@ StabilisationReport evaluate_stabilisation(const std::vector<double>& times,
                                            const Eigen::MatrixX3d& positions, const std::vector<bool>& valid,
                                            double latency_s, double warmup_s,
                                            const MotionModelSettings& settings) {
+  return evaluate_stabilisation(times, positions, valid, positions, latency_s, warmup_s, settings);
+}
+
+StabilisationReport evaluate_stabilisation(const std::vector<double>& times, const Eigen::MatrixX3d& observed,
+                                           const std::vector<bool>& valid, const Eigen::MatrixX3d& positions,
+                                           double latency_s, double warmup_s,
+                                           const MotionModelSettings& settings) {
   const size_t n = times.size();
-  if (positions.rows() != static_cast<Eigen::Index>(n) || valid.size() != n)
+  if (positions.rows() != static_cast<Eigen::Index>(n) || observed.rows() != static_cast<Eigen::Index>(n) ||
+      valid.size() != n)
     throw std::invalid_argument("evaluate_stabilisation: times, positions and valid differ in length");
   if (!(latency_s >= 0)) throw std::invalid_argument("evaluate_stabilisation: latency must be >= 0");
   MotionPredictor predictor(settings);

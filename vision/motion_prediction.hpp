@@ -85,4 +85,11 @@ StabilisationReport evaluate_stabilisation(const std::vector<double>& times,
                                            double latency_s, double warmup_s,
                                            const MotionModelSettings& settings = {});
 
+// The same with the predictor fed from `observed` (e.g. tracked) and scored against `truth`
+// (e.g. the twin's ground truth): the residual a stabilised robot would really see.
+StabilisationReport evaluate_stabilisation(const std::vector<double>& times, const Eigen::MatrixX3d& observed,
+                                           const std::vector<bool>& valid, const Eigen::MatrixX3d& truth,
+                                           double latency_s, double warmup_s,
+                                           const MotionModelSettings& settings = {});
+
 }  // namespace beatsim::vision
