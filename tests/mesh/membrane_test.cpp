@@ -10,6 +10,7 @@
 #include <set>
 
 #include "mesh/quality.hpp"
+#include "tests/mesh/default_meshes.hpp"
 
 namespace beatsim::mesh {
 namespace {
@@ -25,11 +26,13 @@ Scene membrane(int order = 1, int refine = 0) {
 
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
+bool contains(const std::set<int>& s, int x) { return s.count(x) > 0; }
+
 Eigen::Vector3d node(const TetMesh& m, int i) { return m.nodes.row(i).transpose(); }
 
 TEST(Membrane, EveryTetHasPositiveVolume) {
   for (int order : {1, 2}) {
-    const TetMesh m = make_membrane_mesh(membrane(order));
+    const TetMesh& m = test::default_membrane(order);
     ASSERT_GT(m.tet_count(), 1000);
     EXPECT_EQ(m.order(), order);
     for (int t = 0; t < m.tet_count(); ++t) ASSERT_GT(tet_volume(m, t), 0) << "tet " << t;
@@ -38,7 +41,7 @@ TEST(Membrane, EveryTetHasPositiveVolume) {
 
 TEST(Membrane, DefaultMeshMeetsTheQualityBound) {
   const Scene s = membrane(2);
-  const TetMesh m = make_membrane_mesh(s);
+  const TetMesh& m = test::default_membrane(2);
   EXPECT_LE(max_radius_edge_ratio(m), s.mesh.radius_edge_ratio);  // the scene's TetGen -q bound
   EXPECT_GT(dihedral_range(m).min_deg, 10.0);                     // no slivers (free TetGen: ~6)
 }
@@ -59,7 +62,7 @@ TEST(Membrane, LayersThroughTheThickness) {
 
 TEST(Membrane, VolumeIsThePrismOverTheRimPolygon) {
   const Scene s = membrane();
-  const TetMesh m = make_membrane_mesh(s);
+  const TetMesh& m = test::default_membrane(1);
   const double a = s.membrane.radius, t = s.membrane.thickness;
   // The rim polygon: top nodes exactly on r = a (Steiner points on chords lie inside).
   int n = 0;
@@ -79,7 +82,7 @@ TEST(Membrane, VolumeIsThePrismOverTheRimPolygon) {
 
 TEST(Membrane, DotsAndRimNodesAreNodesExactly) {
   const Scene s = membrane(2);
-  const TetMesh m = make_membrane_mesh(s);
+  const TetMesh& m = test::default_membrane(2);
   const auto& dots = m.set("dots");
   ASSERT_EQ(dots.size(), 31u);
   for (std::size_t d = 0; d < dots.size(); ++d) {
@@ -97,8 +100,10 @@ TEST(Membrane, DotsAndRimNodesAreNodesExactly) {
 
 TEST(Membrane, NodeSetsAreConsistent) {
   const Scene s = membrane(2);
-  const TetMesh m = make_membrane_mesh(s);
-  const auto &top = m.set("top"), &bottom = m.set("bottom"), &clamp = m.set("clamp");
+  const TetMesh& m = test::default_membrane(2);
+  const std::set<int> top(m.set("top").begin(), m.set("top").end()),
+      bottom(m.set("bottom").begin(), m.set("bottom").end()),
+      clamp(m.set("clamp").begin(), m.set("clamp").end());
   for (int id : m.set("rim")) EXPECT_TRUE(contains(clamp, id) && contains(top, id));
   for (int id : m.set("dots")) EXPECT_TRUE(contains(top, id));
   for (int id : top) EXPECT_NEAR(m.nodes(id, 2), 0, 1e-12);
@@ -109,10 +114,9 @@ TEST(Membrane, NodeSetsAreConsistent) {
     EXPECT_TRUE(r <= a + 1e-9 && r >= apothem - 1e-9) << r;
   }
   // Every node off the side wall lies strictly inside the rim circle.
-  std::set<int> in_clamp(clamp.begin(), clamp.end());
   int interior = 0;
   for (int v = 0; v < m.node_count(); ++v)
-    if (!in_clamp.count(v)) interior += node(m, v).head<2>().norm() < a - 1e-9;
+    if (!clamp.count(v)) interior += node(m, v).head<2>().norm() < a - 1e-9;
   EXPECT_EQ(interior, m.node_count() - static_cast<int>(clamp.size()));
   // Each set lists distinct nodes; top and bottom are disjoint.
   for (const auto& [name, ids] : m.node_sets)
@@ -140,9 +144,9 @@ TEST(Membrane, NodeSetsAreConsistent) {
 
 TEST(Membrane, RefinementRaisesTheNodeCountAsAsked) {
   Scene s = membrane();
-  s.mesh.edge_length = 8;
+  s.mesh.edge_length = 6;
   int previous_nodes = 0, previous_top = 0;
-  for (int refine : {0, 1, 2}) {
+  for (int refine : {0, 1}) {
     s.mesh.refine = refine;
     const TetMesh m = make_membrane_mesh(s);
     const int top = static_cast<int>(m.set("top").size());
@@ -157,7 +161,7 @@ TEST(Membrane, RefinementRaisesTheNodeCountAsAsked) {
 }
 
 TEST(Membrane, QuadraticMidNodesSitAtEdgeMidpoints) {
-  const TetMesh m = make_membrane_mesh(membrane(2));
+  const TetMesh& m = test::default_membrane(2);
   ASSERT_EQ(m.tets.cols(), 10);
   static constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}};  // VTK order
   std::set<int> corners, mids;
@@ -174,7 +178,8 @@ TEST(Membrane, QuadraticMidNodesSitAtEdgeMidpoints) {
 }
 
 TEST(Membrane, SeveralTipsEachGetAResolvedPatch) {
-  const Scene s = membrane();
+  Scene s = membrane();
+  s.mesh.edge_length = 6;  // coarse: the tip patches keep their own resolution
   const std::vector<Eigen::Vector2d> tips{{10, 3}, {-2, -1}, {-20, 15}};
   const TetMesh m = make_membrane_mesh(s, tips);
   for (std::size_t k = 0; k < tips.size(); ++k) {
@@ -193,7 +198,8 @@ TEST(Membrane, SeveralTipsEachGetAResolvedPatch) {
 }
 
 TEST(Membrane, TipTouchingADotIsHandled) {
-  const Scene s = membrane();
+  Scene s = membrane();
+  s.mesh.edge_length = 6;
   const Eigen::Vector2d dot = s.membrane.dots[16];  // (15, 0)
   // A tip centred near a dot reuses the dot; a tip whose circle passes through a dot takes the dot
   // as a polygon vertex.

@@ -15,6 +15,7 @@
 #include "mesh/heart_patch.hpp"
 #include "mesh/membrane.hpp"
 #include "mesh/quality.hpp"
+#include "tests/mesh/default_meshes.hpp"
 
 namespace beatsim::mesh {
 namespace {
@@ -48,9 +49,7 @@ void expect_closed_outward(const Surface& s, const TetMesh& m) {
 }
 
 TEST(Surface, MembraneBoundaryIsClosedManifoldAndOutward) {
-  Scene sc = load_scene("membrane");
-  sc.mesh.order = 1;
-  const TetMesh m = make_membrane_mesh(sc);
+  const TetMesh& m = test::default_membrane(1);
   const Surface s = boundary_surface(m);
   expect_closed_outward(s, m);
   // The surface nodes are exactly the top, bottom and side-wall nodes.
@@ -61,7 +60,7 @@ TEST(Surface, MembraneBoundaryIsClosedManifoldAndOutward) {
 }
 
 TEST(Surface, QuadraticBoundarySplitIntoFour) {
-  const TetMesh m = make_membrane_mesh(load_scene("membrane"));  // order 2
+  const TetMesh& m = test::default_membrane(2);
   const Surface corners = boundary_surface(m);
   const Surface split = boundary_surface(m, true);
   expect_closed_outward(corners, m);
@@ -75,9 +74,7 @@ TEST(Surface, HeartPatchBoundaryIsClosedManifoldAndOutward) {
 }
 
 TEST(Surface, PaperSurfaceHas47NodesAndCoversTheDisc) {
-  Scene sc = load_scene("membrane");
-  sc.mesh.order = 1;
-  const TetMesh m = make_membrane_mesh(sc);
+  const TetMesh& m = test::default_membrane(1);
   const Surface s = paper_surface(m);
   ASSERT_EQ(s.mesh.n_vertices(), 47u);
   // Euler for a triangulated disc with h = 16 hull vertices: F = 2n - 2 - h.
