@@ -32,6 +32,23 @@ VisionDrivenSolver::VisionDrivenSolver(const mesh::TetMesh& mesh, const mesh::Ma
   u_con_.setZero(static_cast<Eigen::Index>(model_.constrained_dofs().size()));
   u_try_ = u_con_;
   last_good_.setZero(static_cast<Eigen::Index>(tracked.size()), 3);
+  const auto nI = static_cast<Eigen::Index>(model_.free_dofs().size());
+  const auto nT = static_cast<Eigen::Index>(3 * tracked.size());
+  const double bytes = 8.0 * static_cast<double>(nI + u_con_.size()) * static_cast<double>(nT);
+  const bool superpose = options.method == FrameMethod::superposition ||
+                         (options.method == FrameMethod::automatic &&
+                          bytes <= options.max_superposition_bytes && bytes <= model_.factor_bytes());
+  u_t_.setZero(nT);
+  if (!superpose) return;
+  Eigen::MatrixXd B(nI, nT), KCT(u_con_.size(), nT);
+  for (Eigen::Index j = 0; j < nT; ++j) {
+    const Eigen::Index c = 3 * slot_[static_cast<std::size_t>(j / 3)] + j % 3;
+    B.col(j) = -model_.K_IC().col(c);
+    KCT.col(j) = model_.K_CC().col(c);
+  }
+  U_ = model_.solve_free(B);
+  R_ = KCT;
+  R_.noalias() += model_.K_IC().transpose() * U_;
 }
 
 const VisionFrame& VisionDrivenSolver::frame(const Eigen::MatrixX3d& d,
@@ -73,11 +90,30 @@ const VisionFrame& VisionDrivenSolver::frame(const Eigen::MatrixX3d& d,
     }
     u_try_.segment<3>(3 * slot_[static_cast<std::size_t>(k)]) = v;
   }
-  try {
-    model_.solve(u_try_, state_);
-  } catch (const std::exception& e) {
-    result_.flag = e.what();
-    return result_;
+  if (uses_superposition()) {
+    for (Eigen::Index k = 0; k < T; ++k)
+      u_t_.segment<3>(3 * k) = u_try_.segment<3>(3 * slot_[static_cast<std::size_t>(k)]);
+    state_.u_free.noalias() = U_ * u_t_;
+    state_.r_con.noalias() = R_ * u_t_;
+    if (!state_.u_free.allFinite() || !state_.r_con.allFinite()) {
+      result_.flag = "non-finite superposition result";
+      return result_;
+    }
+    const auto& fd = model_.free_dofs();
+    const auto& cd = model_.constrained_dofs();
+    for (std::size_t k = 0; k < fd.size(); ++k) state_.u(fd[k]) = state_.u_free(static_cast<Eigen::Index>(k));
+    for (std::size_t k = 0; k < cd.size(); ++k) {
+      state_.u(cd[k]) = u_try_(static_cast<Eigen::Index>(k));
+      state_.reaction(cd[k]) = state_.r_con(static_cast<Eigen::Index>(k));
+    }
+    ++state_.sequence;
+  } else {
+    try {
+      model_.solve(u_try_, state_);
+    } catch (const std::exception& e) {
+      result_.flag = e.what();
+      return result_;
+    }
   }
   u_con_ = u_try_;
   for (Eigen::Index k = 0; k < T; ++k)

@@ -17,9 +17,19 @@
 
 namespace beatsim::fem {
 
+// How a frame is computed. With a fixed tracked set the response is linear in the tracked
+// displacements u_T, so it can be precomputed once (superposition of unit responses, as Cotin et
+// al. did): u_I = U u_T with U = -K_II^-1 K_IT (3|T| solves), and the constrained reactions
+// r_C = R u_T with R = K_CI U + K_CT. A frame is then two dense products instead of two sparse
+// triangular solves; it is exact (same linear model) and faster while U is not much larger than
+// the factor (tests/bench/fem_bench.cpp measures both).
+enum class FrameMethod { automatic, sparse_solve, superposition };
+
 struct VisionDrivenOptions {
   double max_displacement = 20.0;  // mm, |d| of any tracked node beyond this flags the frame
   double max_jump = 5.0;           // mm, |d - d_last_good| of any node beyond this flags the frame
+  FrameMethod method = FrameMethod::automatic;  // automatic: superposition when U fits in
+  double max_superposition_bytes = 512e6;       // this many bytes and is no larger than the factor
 };
 
 struct VisionFrame {
@@ -41,6 +51,7 @@ class VisionDrivenSolver {
   const VisionFrame& frame(const Eigen::MatrixX3d& d, const std::vector<std::uint8_t>& valid = {});
 
   const FemModel& model() const { return model_; }
+  bool uses_superposition() const { return U_.size() != 0; }
   const FemState& state() const { return state_; }  // last good state
   const std::vector<int>& tracked() const { return tracked_; }
   // Reaction (N) at tracked node k in the last good state: the force that holds it at its
@@ -56,6 +67,8 @@ class VisionDrivenSolver {
   std::vector<int> slot_;  // tracked k -> position among the model's constrained nodes
   VisionDrivenOptions options_;
   Eigen::VectorXd u_con_, u_try_;
+  Eigen::MatrixXd U_, R_;  // superposition: free-dof and constrained-dof unit responses
+  Eigen::VectorXd u_t_;    // tracked displacements stacked (3|T|)
   Eigen::MatrixX3d last_good_;
   bool have_good_ = false;
   VisionFrame result_;

@@ -73,6 +73,32 @@ TEST(VisionDriven, ReproducesALoadedSolutionAndItsForce) {
     EXPECT_LT((vd.reaction(static_cast<int>(k)) - f.segment<3>(3 * tracked[k])).norm(), 1e-8);
 }
 
+TEST(VisionDriven, SuperpositionOfUnitResponsesEqualsTheSparseSolve) {
+  const mesh::TetMesh m = disc();
+  std::vector<int> tracked;
+  for (int n : m.node_sets.at("top"))
+    if (m.nodes.row(n).head<2>().norm() < 25 && n % 5 == 0 && tracked.size() < 10) tracked.push_back(n);
+  VisionDrivenOptions a, b;
+  a.method = FrameMethod::sparse_solve;
+  b.method = FrameMethod::superposition;
+  VisionDrivenSolver sa(m, kRubber, m.node_sets.at("clamp"), tracked, a),
+      sb(m, kRubber, m.node_sets.at("clamp"), tracked, b);
+  EXPECT_FALSE(sa.uses_superposition());
+  EXPECT_TRUE(sb.uses_superposition());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> U(-0.5, 0.5);
+  for (int f = 0; f < 3; ++f) {
+    Eigen::MatrixX3d d(static_cast<Eigen::Index>(tracked.size()), 3);
+    for (Eigen::Index k = 0; k < d.rows(); ++k) d.row(k) << U(rng), U(rng), U(rng);
+    ASSERT_TRUE(sa.frame(d).ok);
+    ASSERT_TRUE(sb.frame(d).ok);
+    EXPECT_LT((sa.state().u - sb.state().u).norm(), 1e-10 * sa.state().u.norm());
+    EXPECT_LT((sa.state().reaction - sb.state().reaction).norm(), 1e-9 * sa.state().reaction.norm());
+    EXPECT_LT((sa.frame(d).total_force - sb.frame(d).total_force).norm(),
+              1e-9 * (1 + sa.frame(d).total_force.norm()));
+  }
+}
+
 TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
   const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
   std::vector<int> tracked;
