@@ -1,6 +1,6 @@
 beatsim_module(fem
   SOURCES roark.cpp element.cpp stiffness.cpp constraints.cpp model.cpp condensation.cpp
     surface.cpp indenter.cpp vision_driven.cpp force_estimator.cpp study.cpp
-    tracks.cpp estimation.cpp compare.cpp
+    tracks.cpp estimation.cpp compare.cpp stress.cpp
   PUBLIC_DEPS beatsim::mesh Eigen3::Eigen
   PRIVATE_DEPS CHOLMOD::CHOLMOD)

@@ -32,11 +32,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct Membrane {
   mesh::Scene scene = mesh::load_scene("membrane");
   mesh::TetMesh mesh = mesh::make_mesh(scene);
-  std::unique_ptr<VisionDrivenSolver> vision;
+  std::unique_ptr<VisionDrivenSolver> vision, sparse;
   Eigen::MatrixX3d d;
   Membrane() {
+    VisionDrivenOptions o;
+    o.method = FrameMethod::superposition;
     vision = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
-                                                  mesh.node_sets.at("dots"));
+                                                  mesh.node_sets.at("dots"), o);
+    o.method = FrameMethod::sparse_solve;
+    sparse = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
+                                                  mesh.node_sets.at("dots"), o);
     d = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(mesh.node_sets.at("dots").size()), 3);
     for (Eigen::Index k = 0; k < d.rows(); ++k)
       d(k, 2) =
@@ -62,7 +67,10 @@ struct Heart {
     scene = mesh::load_scene("heart_patch", {"mesh.order=1", "mesh.edge_length=1.7"});
     mesh = mesh::make_heart_patch_mesh(scene);
     const auto& tracked = mesh.node_sets.at("tracked");
-    vision = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("base"), tracked);
+    VisionDrivenOptions o;
+    o.method = FrameMethod::sparse_solve;  // the superposition is measured by hand below
+    vision =
+        std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("base"), tracked, o);
     d = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(tracked.size()), 3);
     std::mt19937 rng(1);
     std::uniform_real_distribution<double> U(-0.5, 0.5);
@@ -88,18 +96,23 @@ Heart& heart() {
   return h;
 }
 
+// Arg 0: superposition of unit responses (the automatic choice), 1: per-frame sparse solve.
 void BM_MembraneVisionDrivenSolve(benchmark::State& state) {
   Membrane& m = membrane();
+  VisionDrivenSolver& v = state.range(0) == 0 ? *m.vision : *m.sparse;
   for (auto _ : state) {
-    const VisionFrame& r = m.vision->frame(m.d);
+    const VisionFrame& r = v.frame(m.d);
     benchmark::DoNotOptimize(r.total_force);
   }
-  const FemModel& model = m.vision->model();
+  const FemModel& model = v.model();
+  if (state.range(0) == 1)
+    state.counters["trisolve_GBps"] =
+        benchmark::Counter(2 * model.factor_bytes() / 1e9, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["dofs"] = model.dof_count();
   state.counters["tets"] = m.mesh.tet_count();
   state.counters["factor_MB"] = model.factor_bytes() / 1e6;
 }
-BENCHMARK(BM_MembraneVisionDrivenSolve)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MembraneVisionDrivenSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The condensation onto the paper's 47 surface nodes (31 dots + 16 rim nodes).
 void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {

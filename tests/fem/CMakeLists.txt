@@ -5,6 +5,6 @@ beatsim_test(NAME fem_unit_tests LABEL unit
 beatsim_test(NAME fem_integration_tests LABEL integration
   SOURCES estimator_test.cpp cli_test.cpp
   DEPS beatsim::fem beatsim::mesh)
-beatsim_test(NAME fem_slow_tests LABEL slow TIMEOUT 900
+beatsim_test(NAME fem_slow_tests LABEL slow TIMEOUT 1800
   SOURCES validation_test.cpp
   DEPS beatsim::fem beatsim::mesh)

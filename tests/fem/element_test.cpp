@@ -10,6 +10,7 @@
 #include "fem/constraints.hpp"
 #include "fem/model.hpp"
 #include "fem/stiffness.hpp"
+#include "fem/stress.hpp"
 #include "tests/fem/test_meshes.hpp"
 
 namespace beatsim::fem {
@@ -228,6 +229,33 @@ TEST(Model, SolveRejectsBadInputAndKeepsTheState) {
   Eigen::Vector3d total = Eigen::Vector3d::Zero();
   for (int n = 0; n < m.node_count(); ++n) total += s.reaction.segment<3>(3 * n);
   EXPECT_LT(total.norm(), 1e-10 * s.reaction.norm());
+}
+
+}  // namespace
+}  // namespace beatsim::fem
+
+namespace beatsim::fem {
+namespace {
+
+// A bar in uniaxial tension: u = eps (x, -nu y, -nu z) gives sigma_xx = E eps, von Mises E eps.
+TEST(Stress, UniaxialBarRecoversSigmaAndVonMises) {
+  for (int order : {1, 2}) {
+    mesh::TetMesh m = test::box_mesh(4, 1, 1, 4.0, 1.0, 1.0);
+    if (order == 2) m = test::make_quadratic(m);
+    const mesh::Material mat{27.2, 0.45};
+    const double eps = 0.01;
+    Eigen::VectorXd u(3 * m.node_count());
+    for (int n = 0; n < m.node_count(); ++n)
+      u.segment<3>(3 * n) =
+          eps * Eigen::Vector3d(m.nodes(n, 0), -mat.nu * m.nodes(n, 1), -mat.nu * m.nodes(n, 2));
+    const Eigen::MatrixXd S = element_stresses(m, mat, u);
+    const Eigen::VectorXd vm = element_von_mises(m, mat, u);
+    for (int e = 0; e < m.tet_count(); ++e) {
+      EXPECT_NEAR(S(e, 0), mat.E * eps, 1e-10);
+      EXPECT_NEAR(S.row(e).tail<5>().norm(), 0, 1e-10);
+      EXPECT_NEAR(vm(e), mat.E * eps, 1e-10);
+    }
+  }
 }
 
 }  // namespace
