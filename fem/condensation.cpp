@@ -24,9 +24,10 @@ Eigen::MatrixXd condense(const FemModel& model, const std::vector<int>& nodes) {
     for (Eigen::Index i = 0; i < m; ++i)
       KSS(i, j) = model.K_CC().coeff(cidx[static_cast<std::size_t>(i)], cidx[static_cast<std::size_t>(j)]);
   }
-  const Eigen::MatrixXd X = model.solve_free(KIS);
+  // K_SI K_II^-1 K_IS = Y^T Y with Y = L^-1 P K_IS: half the triangular work of full solves.
+  const Eigen::MatrixXd Y = model.forward_solve_free(KIS);
   Eigen::MatrixXd Ks = KSS;
-  Ks.noalias() -= KIS.transpose() * X;
+  Ks.noalias() -= Y.transpose() * Y;
   return 0.5 * (Ks + Ks.transpose());  // symmetric up to rounding
 }
 

@@ -220,6 +220,23 @@ Eigen::MatrixXd FemModel::solve_free(const Eigen::MatrixXd& Bm) const {
   return X;
 }
 
+Eigen::MatrixXd FemModel::forward_solve_free(const Eigen::MatrixXd& Bm) const {
+  const auto nI = static_cast<Eigen::Index>(free_dofs_.size());
+  if (Bm.rows() != nI) throw std::invalid_argument("fem: right-hand side block has the wrong number of rows");
+  Eigen::MatrixXd Y(nI, Bm.cols());
+  if (nI == 0 || Bm.cols() == 0) return Y;
+  std::lock_guard lock(chol_->mutex);
+  if (!chol_->L->is_ll) throw std::runtime_error("fem: forward solve needs an LL' factor");
+  cholmod_dense B = view(const_cast<double*>(Bm.data()), nI, Bm.cols());
+  cholmod_dense* PB = cholmod_solve(CHOLMOD_P, chol_->L, &B, &chol_->common);
+  cholmod_dense* Yc = PB ? cholmod_solve(CHOLMOD_L, chol_->L, PB, &chol_->common) : nullptr;
+  cholmod_free_dense(&PB, &chol_->common);
+  if (!Yc) throw std::runtime_error("fem: CHOLMOD forward solve failed");
+  std::copy_n(static_cast<const double*>(Yc->x), nI * Bm.cols(), Y.data());
+  cholmod_free_dense(&Yc, &chol_->common);
+  return Y;
+}
+
 void FemModel::solve(const Eigen::VectorXd& u_con, FemState& state) const {
   solve(u_con, Eigen::VectorXd(), state);
 }

@@ -75,6 +75,9 @@ class FemModel {
 
   // X = K_II^-1 B for a block of right-hand sides over the free dofs (#free by k). Allocates.
   Eigen::MatrixXd solve_free(const Eigen::MatrixXd& B) const;
+  // Y = L^-1 P B with K_II = P^T L L^T P (the forward half of a solve), so that
+  // B^T K_II^-1 B = Y^T Y: the Schur complement needs only this half (fem/condensation.cpp).
+  Eigen::MatrixXd forward_solve_free(const Eigen::MatrixXd& B) const;
   // In-place single solve over the free dofs without allocation after the first call.
   void solve_free_inplace(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 
