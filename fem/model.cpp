@@ -90,7 +90,8 @@ void check_anchoring(const mesh::TetMesh& mesh, const std::vector<int>& constrai
   std::vector<std::vector<int>> by_root(static_cast<std::size_t>(mesh.node_count()));
   for (int n : constrained) by_root[static_cast<std::size_t>(find(n))].push_back(n);
   std::vector<char> used(static_cast<std::size_t>(mesh.node_count()), 0);
-  for (int e = 0; e < mesh.tet_count(); ++e) used[static_cast<std::size_t>(mesh.tets(e, 0))] = 1;
+  for (int e = 0; e < mesh.tet_count(); ++e)
+    for (int a = 0; a < mesh.tets.cols(); ++a) used[static_cast<std::size_t>(mesh.tets(e, a))] = 1;
   for (int n = 0; n < mesh.node_count(); ++n) {
     if (find(n) != n || !used[static_cast<std::size_t>(n)]) continue;
     const auto& c = by_root[static_cast<std::size_t>(n)];

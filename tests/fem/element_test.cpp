@@ -207,6 +207,13 @@ TEST(Model, TooFewConstraintsGiveSingularStiffness) {
   ASSERT_GE(line.size(), 3u);
   EXPECT_THROW(FemModel(m, mat, Constraints{}.clamp(line)), SingularStiffness);
   EXPECT_NO_THROW(FemModel(m, mat, Constraints{}.clamp(m.node_sets.at("zmin"))));
+  // Two disconnected boxes, only the first clamped: the second floats.
+  mesh::TetMesh two = m;
+  two.nodes.resize(2 * m.node_count(), 3);
+  two.nodes << m.nodes, (m.nodes.rowwise() + Eigen::RowVector3d(5, 0, 0));
+  two.tets.resize(2 * m.tet_count(), 4);
+  two.tets << m.tets, (m.tets.array() + m.node_count()).matrix();
+  EXPECT_THROW(FemModel(two, mat, Constraints{}.clamp(m.node_sets.at("zmin"))), SingularStiffness);
   EXPECT_THROW(FemModel(m, mat, Constraints{}.clamp({m.node_count()})), std::invalid_argument);
 }
 
