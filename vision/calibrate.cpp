@@ -233,6 +233,36 @@ CalibrationResult calibrate_stereo(const std::vector<std::string>& left_files,
   return result;
 }
 
+MonoCalibration calibrate_camera(const std::vector<std::string>& files, const BoardSpec& board,
+                                 const CalibrationOptions& options) {
+  MonoCalibration res;
+  std::vector<std::vector<cv::Point2f>> pts;
+  for (const auto& f : files) {
+    const cv::Mat img = read_gray(f);
+    if (res.size.empty()) res.size = img.size();
+    if (img.size() != res.size) throw CalibrationError(f + ": image size differs from the first image's");
+    auto c = detect_board(img, board);
+    if (c.empty())
+      res.failed.push_back(f);
+    else
+      pts.push_back(std::move(c));
+  }
+  if (pts.size() < static_cast<size_t>(options.min_views))
+    throw CalibrationError("calibration: only " + std::to_string(pts.size()) +
+                           " valid views (need at least " + std::to_string(options.min_views) + ")");
+  const std::vector<std::vector<cv::Point3f>> obj(pts.size(), board.object_points());
+  cv::Mat K, D;
+  std::vector<cv::Mat> rv, tv;
+  res.rms =
+      cv::calibrateCamera(obj, pts, res.size, K, D, rv, tv, 0,
+                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
+  for (size_t v = 0; v < pts.size(); ++v)
+    res.view_errors.push_back(view_error(obj[v], pts[v], rv[v], tv[v], K, D));
+  res.camera.K = to_eigen<3, 3>(K);
+  res.camera.D = to_eigen<5, 1>(D);
+  return res;
+}
+
 void set_world_from_board(StereoRig& rig, const std::string& left_file, const std::string& right_file,
                           const BoardSpec& board) {
   const cv::Mat l = read_gray(left_file), r = read_gray(right_file);

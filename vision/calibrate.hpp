@@ -57,6 +57,19 @@ struct CalibrationResult {
   int views_used = 0;
 };
 
+struct MonoCalibration {
+  Camera camera;
+  cv::Size size;
+  double rms = 0;                   // px
+  std::vector<double> view_errors;  // px, per used view
+  std::vector<std::string> failed;  // files where the board was not found
+};
+
+// One camera from board images (cv::calibrateCamera, 5 distortion coefficients). Throws
+// CalibrationError when fewer than options.min_views views are usable.
+MonoCalibration calibrate_camera(const std::vector<std::string>& files, const BoardSpec& board,
+                                 const CalibrationOptions& options = {});
+
 // left_files[i] and right_files[i] form one pair. Throws CalibrationError on too few views.
 CalibrationResult calibrate_stereo(const std::vector<std::string>& left_files,
                                    const std::vector<std::string>& right_files, const BoardSpec& board,

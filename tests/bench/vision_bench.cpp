@@ -5,6 +5,7 @@
 // Images are drawn here with cv::circle (anti-aliased, sub-pixel) and blurred.
 #include <benchmark/benchmark.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -94,6 +95,31 @@ void BM_RemapBoth(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RemapBoth)->Unit(benchmark::kMicrosecond);
+
+// The same with floating-point maps (CV_32FC1 x 2), to show the fixed-point tables are the faster.
+void BM_RemapBothFloatMaps(benchmark::State& state) {
+  cv::setNumThreads(1);
+  static DotScene s;
+  const auto& g = s.rect.geometry();
+  const auto to_cv = [](const Eigen::MatrixXd& e) {
+    cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
+    for (int i = 0; i < m.rows; ++i)
+      for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+    return m;
+  };
+  cv::Mat mx[2], my[2];
+  cv::initUndistortRectifyMap(to_cv(s.rig.left.K), to_cv(s.rig.left.D).reshape(1, 1), g.R1, g.P1, g.size,
+                              CV_32FC1, mx[0], my[0]);
+  cv::initUndistortRectifyMap(to_cv(s.rig.right.K), to_cv(s.rig.right.D).reshape(1, 1), g.R2, g.P2, g.size,
+                              CV_32FC1, mx[1], my[1]);
+  cv::Mat l, r;
+  for (auto _ : state) {
+    cv::remap(s.left, l, mx[0], my[0], cv::INTER_LINEAR);
+    cv::remap(s.right, r, mx[1], my[1], cv::INTER_LINEAR);
+    benchmark::DoNotOptimize(l.data);
+  }
+}
+BENCHMARK(BM_RemapBothFloatMaps)->Unit(benchmark::kMicrosecond);
 
 // Blob stage: ours (31 windows around predictions) vs SimpleBlobDetector on the whole image.
 void BM_BlobStageOurs(benchmark::State& state) {

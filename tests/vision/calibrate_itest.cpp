@@ -188,11 +188,23 @@ TEST(Calibrate, CirclesGridDetectsAllViSPDots) {
   BEATSIM_REQUIRE_DATA("visp_grid36_dot_calibration");
   const BoardSpec board = BoardSpec::parse("circles6x6", 30);
   ASSERT_EQ(board.kind, BoardSpec::Kind::circles);
+  std::vector<std::string> files;
   for (int i = 1; i <= 4; ++i) {
     const auto file =
         test::data_dir() / "visp_grid36_dot_calibration" / ("grid36-0" + std::to_string(i) + ".pgm");
     EXPECT_EQ(detect_board(cv::imread(file.string(), cv::IMREAD_GRAYSCALE), board).size(), 36u) << file;
+    files.push_back(file.string());
   }
+  CalibrationOptions opt;
+  opt.min_views = 4;
+  const MonoCalibration mono = calibrate_camera(files, board, opt);
+  std::printf("ViSP grid36, 4 views at 30 mm: fx %.1f fy %.1f, RMS %.3f px\n", mono.camera.K(0, 0),
+              mono.camera.K(1, 1), mono.rms);
+  EXPECT_TRUE(mono.failed.empty());
+  EXPECT_LT(mono.rms, 0.5);
+  EXPECT_NEAR(mono.camera.K(0, 0), 550, 50);
+  opt.min_views = 5;
+  EXPECT_THROW(calibrate_camera(files, board, opt), CalibrationError);
 }
 
 }  // namespace
