@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -67,8 +68,8 @@ TEST(TwinRender, DotCentroidsLandOnTheirProjectedCentres) {
 TEST(TwinRender, ChessboardIsDetectedAtEveryPose) {
   const StereoRig rig = make_twin_rig({});
   const TwinRenderer renderer(rig, Imaging{});
-  const auto poses = chessboard_poses(rig, TwinChessboard{}, 6, 11);
-  ASSERT_EQ(poses.size(), 6u);
+  const auto poses = chessboard_poses(rig, TwinChessboard{}, 4, 11);  // 16 more in the floor test
+  ASSERT_EQ(poses.size(), 4u);
   double sum2 = 0;
   int n = 0;
   for (std::size_t k = 0; k < poses.size(); ++k) {
@@ -220,6 +221,35 @@ TEST(TwinHeart, PaperTrajectoryHasTheRequestedMeanSpeedAndCloses) {
   EXPECT_NEAR(length / T, 50.0, 0.05);
   EXPECT_LT((traj.position(T) - traj.position(0)).norm(), 1e-9);
   EXPECT_NEAR(traj.position(0).z(), 10.0, 1e-12);  // z = 10 (cos 0 + sin 0)
+}
+
+TEST(TwinHeart, BeatingMotionHasTheHeartAndBreathingRates) {
+  const HeartPatchShape shape;
+  const BeatingMotion beat;
+  // The patch centre over 20 s at 100 Hz: its height has the 1.2 Hz beat and the 0.25 Hz breath.
+  std::vector<double> z;
+  double lo = 1e9, hi = -1e9;
+  for (int i = 0; i < 2000; ++i) {
+    const HeartState st = beat.state(shape, i * 0.01);
+    const Eigen::Vector3d p = st.R * (Eigen::Vector3d(0, 0, shape.dome_height) + st.deformation(0, 0)) + st.t;
+    z.push_back(p.z());
+    lo = std::min(lo, p.z());
+    hi = std::max(hi, p.z());
+  }
+  EXPECT_GT(hi - lo, 6.0);  // "surface motion of up to about 10 mm"
+  EXPECT_LT(hi - lo, 14.0);
+  // Spectral power (a plain DFT at a few frequencies): the beat and breath dominate off-rates.
+  const auto power = [&](double f) {
+    double c = 0, s = 0;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      c += z[i] * std::cos(2 * std::numbers::pi * f * 0.01 * static_cast<double>(i));
+      s += z[i] * std::sin(2 * std::numbers::pi * f * 0.01 * static_cast<double>(i));
+    }
+    return c * c + s * s;
+  };
+  EXPECT_GT(power(1.2), 20 * power(0.8));
+  EXPECT_GT(power(0.25), 20 * power(0.8));
+  EXPECT_GT(power(2.4), 20 * power(3.0));  // the second harmonic of the beat
 }
 
 TEST(TwinHeart, PatchRendersWhereItsPointsProject) {
