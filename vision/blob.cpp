@@ -19,8 +19,19 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
   cv::minMaxLoc(win, &lo, &hi);
   if (hi - lo < params.min_contrast) return;
   const bool bright = params.polarity == Polarity::bright;
-  const double t = cv::threshold(win, ws.binary, 0, 255,
-                                 (bright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV) | cv::THRESH_OTSU);
+  cv::threshold(win, ws.binary, 0, 255,
+                (bright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV) | cv::THRESH_OTSU);
+  // Background level: the mean of the pixels on the background side of the Otsu threshold.
+  double bg_sum = 0;
+  int bg_n = 0;
+  for (int y = 0; y < win.rows; ++y) {
+    const uchar* px = win.ptr<uchar>(y);
+    const uchar* bin = ws.binary.ptr<uchar>(y);
+    for (int x = 0; x < win.cols; ++x)
+      if (!bin[x]) bg_sum += px[x], ++bg_n;
+  }
+  if (bg_n == 0) return;
+  const double background = bg_sum / bg_n;
   const int n = cv::connectedComponentsWithStats(ws.binary, ws.labels, ws.stats, ws.centroids, 8, CV_32S);
   for (int k = 1; k < n; ++k) {
     const int* s = ws.stats.ptr<int>(k);
@@ -33,14 +44,17 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
     const double aspect =
         static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
     if (aspect > params.max_aspect) continue;
-    // Intensity-weighted centroid over the component (weights relative to the Otsu threshold).
+    // Intensity-weighted centroid: weights I - background over the component grown by 2 px, so the
+    // blurred rim is counted symmetrically instead of being cut at the threshold (less noise and
+    // less bias than thresholded weights); pixels of other components are left out.
     double sw = 0, sx = 0, sy = 0;
-    for (int y = box.y; y < box.y + box.height; ++y) {
+    const cv::Rect grown = (box - cv::Point(2, 2) + cv::Size(4, 4)) & cv::Rect(0, 0, roi.width, roi.height);
+    for (int y = grown.y; y < grown.y + grown.height; ++y) {
       const int* lab = ws.labels.ptr<int>(y);
       const uchar* px = win.ptr<uchar>(y);
-      for (int x = box.x; x < box.x + box.width; ++x) {
-        if (lab[x] != k) continue;
-        const double w = bright ? px[x] - t : t - px[x];
+      for (int x = grown.x; x < grown.x + grown.width; ++x) {
+        if (lab[x] != k && lab[x] != 0) continue;
+        const double w = bright ? px[x] - background : background - px[x];
         if (w <= 0) continue;
         sw += w;
         sx += w * x;

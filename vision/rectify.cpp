@@ -32,16 +32,24 @@ int index(Side side) { return side == Side::left ? 0 : 1; }
 }  // namespace
 
 RectifyGeometry stereo_rectify(const StereoRig& rig, double alpha) {
+  RectifyOptions o;
+  o.zero_disparity = true;
+  o.alpha = alpha;
+  return stereo_rectify(rig, o);
+}
+
+RectifyGeometry stereo_rectify(const StereoRig& rig, const RectifyOptions& options) {
   validate_rig(rig, "stereo_rectify");
   RectifyGeometry g;
   g.size = cv::Size(rig.image_width, rig.image_height);
   cv::stereoRectify(to_cv(rig.left.K), to_cv(rig.left.D).reshape(1, 1), to_cv(rig.right.K),
                     to_cv(rig.right.D).reshape(1, 1), g.size, to_cv(rig.R), to_cv(rig.T), g.R1, g.R2, g.P1,
-                    g.P2, g.Q, cv::CALIB_ZERO_DISPARITY, alpha, g.size);
+                    g.P2, g.Q, options.zero_disparity ? cv::CALIB_ZERO_DISPARITY : 0, options.alpha, g.size);
   return g;
 }
 
-Rectifier::Rectifier(const StereoRig& rig, double alpha) : rig_(rig), geometry_(stereo_rectify(rig, alpha)) {
+Rectifier::Rectifier(const StereoRig& rig, RectifyOptions options)
+    : rig_(rig), geometry_(stereo_rectify(rig, options)) {
   const Camera* cams[2] = {&rig_.left, &rig_.right};
   const cv::Mat* Rs[2] = {&geometry_.R1, &geometry_.R2};
   const cv::Mat* Ps[2] = {&geometry_.P1, &geometry_.P2};

@@ -20,15 +20,24 @@ struct RectifyGeometry {
   cv::Size size;
 };
 
-// cv::stereoRectify(K1, D1, K2, D2, size, R, T, ..., CALIB_ZERO_DISPARITY, alpha); alpha 0 keeps only
-// valid pixels (the SurgT convention), -1 is OpenCV's default scaling.
+struct RectifyOptions {
+  // CALIB_ZERO_DISPARITY: both views share cx (the SurgT answer key). A verged rig (cameras toed in
+  // on a near object, like the membrane rig at 250 mm) needs it off: each view then keeps its own
+  // cx and the object stays in both rectified images; triangulation accounts for cx_l - cx_r.
+  bool zero_disparity = false;
+  double alpha = 0;  // 0 keeps only valid pixels, 1 keeps every source pixel, -1 OpenCV's default
+};
+
+// cv::stereoRectify(K1, D1, K2, D2, size, R, T, ..., flags, alpha).
+RectifyGeometry stereo_rectify(const StereoRig& rig, const RectifyOptions& options);
+// The SurgT convention: CALIB_ZERO_DISPARITY with the given alpha.
 RectifyGeometry stereo_rectify(const StereoRig& rig, double alpha = 0);
 
 enum class Side { left, right };
 
 class Rectifier {
  public:
-  explicit Rectifier(const StereoRig& rig, double alpha = 0);
+  explicit Rectifier(const StereoRig& rig, RectifyOptions options = {});
 
   const StereoRig& rig() const { return rig_; }
   const RectifyGeometry& geometry() const { return geometry_; }
@@ -38,6 +47,8 @@ class Rectifier {
   double cy() const { return geometry_.P1.at<double>(1, 2); }
   // Rectified baseline term: P2(0,3) = f * Tx (Tx < 0 when the right camera is to the right).
   double f_tx() const { return geometry_.P2.at<double>(0, 3); }
+  // Disparity x_l - x_r (px) of a point at depth z (mm) in the rectified frame.
+  double disparity_at_depth(double z) const { return -f_tx() / z + cx(Side::left) - cx(Side::right); }
 
   // Whole image (bilinear, fixed-point maps; constant 0 border). `out` is reused when its size fits.
   // Throws std::invalid_argument when the image size disagrees with the rig.

@@ -155,10 +155,10 @@ void SsdTracker::stereo(const cv::Mat& left, const cv::Mat& right, bool first) {
   cv::getRectSubPix(rect_patch_, cv::Size(T, T),
                     cv::Point2f(static_cast<float>(pl.x() - blk.x), static_cast<float>(pl.y() - blk.y)),
                     rect_templ_, CV_32F);
-  // Disparity d = -f Tx / Z (plus the principal-point offset, zero with CALIB_ZERO_DISPARITY).
-  const double fb = std::abs(rect_.f_tx());
-  int d_lo = std::max(1, static_cast<int>(std::floor(fb / p_.depth_max)));
-  int d_hi = std::min(rect_.size().width, static_cast<int>(std::ceil(fb / p_.depth_min)));
+  // The disparities of the depth range (cx_l - cx_r included when the views keep their own cx).
+  int d_lo = static_cast<int>(std::floor(rect_.disparity_at_depth(p_.depth_max)));
+  int d_hi = static_cast<int>(std::ceil(rect_.disparity_at_depth(p_.depth_min)));
+  d_hi = std::min(d_hi, d_lo + rect_.size().width);
   if (!first && have_disparity_) {
     d_lo = static_cast<int>(std::floor(disparity_)) - p_.disparity_gate;
     d_hi = static_cast<int>(std::ceil(disparity_)) + p_.disparity_gate;
