@@ -186,7 +186,9 @@ TEST(Cli, SurgTStereoVideoSsd) {
   }
   // Independent check of frame 0's depth with SGBM on our rectified pair.
   const StereoRig rig = read_rig(dir / "rig.yaml");
-  const Rectifier rect(rig);
+  RectifyOptions zero;  // SurgT's own convention, so SGBM's disparity range starts at 0
+  zero.zero_disparity = true;
+  const Rectifier rect(rig, zero);
   cv::VideoCapture cap((data / "video.mp4").string());
   cv::Mat frame, gray, l, r;
   ASSERT_TRUE(cap.read(frame));
@@ -249,12 +251,15 @@ TEST(Cli, HamlynPhantomDepthSanity) {
                l);
   rect.rectify(Side::right, cv::imread((data / "f7_dynamic_deint_R_0100.png").string(), cv::IMREAD_GRAYSCALE),
                r);
+  // Depths 20-300 mm.
+  const int d_min = static_cast<int>(std::floor(rect.disparity_at_depth(300)));
+  const int d_max = static_cast<int>(std::ceil(rect.disparity_at_depth(20)));
   std::vector<double> z;
   for (int y = 60; y < 230; y += 10)
     for (int x = 100; x < 300; x += 10) {
-      const ScanlineMatch m = match_along_scanline(l, r, {x, y}, 2, 90);
+      const ScanlineMatch m = match_along_scanline(l, r, {x, y}, d_min, d_max);
       if (!m.valid || m.sharpness < 0.02) continue;
-      z.push_back(-rect.f_tx() / (x - m.x_right));
+      z.push_back(-rect.f_tx() / (x - m.x_right - (rect.cx(Side::left) - rect.cx(Side::right))));
     }
   ASSERT_GT(z.size(), 50u);
   std::sort(z.begin(), z.end());
