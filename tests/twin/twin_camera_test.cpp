@@ -77,7 +77,7 @@ TEST(TwinRig, DefaultRigIsDerivedFromTheLensAndPlacement) {
   const StereoRig rig = make_twin_rig(spec);
   EXPECT_EQ(rig.image_width, 640);
   EXPECT_EQ(rig.image_height, 480);
-  EXPECT_NEAR(rig.left.K(0, 0), 8.0 / 7.5e-3, 1e-9);
+  EXPECT_NEAR(rig.left.K(0, 0), spec.lens_focal_mm / (spec.pixel_pitch_um * 1e-3), 1e-9);
   EXPECT_NEAR(rig.right.K(0, 0) / rig.left.K(0, 0), 1 + spec.focal_mismatch, 1e-12);
   EXPECT_NEAR(rig.baseline(), spec.baseline, 1e-9);
   EXPECT_LT(rig.T.x(), 0);  // the right camera sits to the right of the left one

@@ -30,13 +30,16 @@ double rotation_error_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a * b.transpose()).angle() * 180 / std::numbers::pi;
 }
 
-// True when both rectified views of the rig contain the world point (10 px margin); prints why not.
-bool rectified_views_contain(const StereoRig& rig, const Rectifier& rect, const Eigen::Vector3d& X) {
+// True when both rectified views of the rig contain the world point `margin` px inside their
+// borders; prints why not.
+bool rectified_views_contain(const StereoRig& rig, const Rectifier& rect, const Eigen::Vector3d& X,
+                             double margin) {
   const PointTruth t = observe(rig, X);
   const Eigen::Vector2d l = rect.to_rectified(Side::left, t.left),
                         r = rect.to_rectified(Side::right, t.right);
   const auto inside = [&](const Eigen::Vector2d& p) {
-    return p.x() > 10 && p.y() > 10 && p.x() < rect.size().width - 10 && p.y() < rect.size().height - 10;
+    return p.x() > margin && p.y() > margin && p.x() < rect.size().width - margin &&
+           p.y() < rect.size().height - margin;
   };
   if (inside(l) && inside(r)) return true;
   std::fprintf(stderr,
@@ -123,8 +126,8 @@ TEST(TwinFloors, TriangulatedDotsMeetTheDotFloors) {
     const auto truth = surface.dot_positions();
     for (std::size_t k = 0; k < truth.size(); ++k) {
       const PointTruth t = observe(rig, truth[k]);
-      const Eigen::Vector2d l = test::dark_centroid(img.left, t.left, 9.5);
-      const Eigen::Vector2d r = test::dark_centroid(img.right, t.right, 9.5);
+      const Eigen::Vector2d l = test::dark_centroid(img.left, t.left, test::dot_window(rig.left.K(0, 0)));
+      const Eigen::Vector2d r = test::dark_centroid(img.right, t.right, test::dot_window(rig.right.K(0, 0)));
       const Triangulated X =
           triangulate(rect, rect.to_rectified(Side::left, l), rect.to_rectified(Side::right, r));
       ASSERT_TRUE(X.valid);
@@ -153,22 +156,20 @@ TEST(TwinFloors, TriangulatedDotsMeetTheDotFloors) {
 TEST(TwinFloors, DotTrackerMeetsTheDotFloors) {
   const StereoRig rig = make_twin_rig({});
   const TwinRenderer renderer(rig, Imaging{});
-  // The rig verges 22.6 degrees on the membrane; vision's zero-disparity rectification with
-  // alpha 0 (its default) crops the membrane out of the rectified views of such a rig, so the
-  // whole source image is kept (alpha 1), at about half the linear resolution.
   const Rectifier rect(rig);
   TwinMembrane m;
   m.dots = test::paper_dots();
-  // The rig verges 22.6 degrees on the membrane, as a real rig at 250 mm does. A rectification
-  // that forces zero disparity at infinity (one cx for both views) must split the ~430 px
-  // disparity of the membrane between the two views and so pushes it out of them; then this
-  // floor cannot be measured, and the test says so loudly rather than passing or failing on it.
+  // A rectification that forces zero disparity at infinity (one cx for both views) must split
+  // the membrane's disparity (f b / d) between the two views; with a wide baseline that pushes
+  // the membrane out of them. Then this floor cannot be measured on that rig, and the test says
+  // so loudly rather than passing or failing on it.
+  const double dot_radius_px = rect.focal() * 1.5 / 250;  // a 3 mm dot about 250 mm away
   for (const Eigen::Vector2d& c : m.dots)
-    if (!rectified_views_contain(rig, rect, Eigen::Vector3d(c.x(), c.y(), 0)))
+    if (!rectified_views_contain(rig, rect, Eigen::Vector3d(c.x(), c.y(), 0), dot_radius_px))
       GTEST_SKIP() << "rectification crops the membrane of a verged rig";
   DotTrackerParams params;
   params.track.blob.polarity = Polarity::dark;
-  params.track.blob.max_area = 400;  // px^2: a 3 mm dot is about 130 px^2 at 250 mm
+  params.track.blob.max_area = 400;  // px^2: a 3 mm dot is about 70 px^2 at 250 mm (f = 800 px)
   DotTracker tracker(rect, m.dots, params);
   std::vector<Eigen::Vector3d> rest_est, rest_true;
   double sum3 = 0, sumd = 0, worst = 0;
@@ -229,7 +230,7 @@ TEST(TwinFloors, SsdTrackerFollowsThePaperTrajectory) {
     st.t = traj.position(k * traj.period() / frames);
     return HeartSurface(tex, st);
   };
-  if (!rectified_views_contain(rig, rect, surface_at(0).position(material)))
+  if (!rectified_views_contain(rig, rect, surface_at(0).position(material), 10))  // half the template
     GTEST_SKIP() << "rectification crops the scene of a verged rig";
   SsdTracker tracker(rect);
   double sum2 = 0, worst = 0;

@@ -45,7 +45,7 @@ TEST(TwinRender, DotCentroidsLandOnTheirProjectedCentres) {
       const PointTruth t = observe(rig, X);
       ASSERT_TRUE(t.in_left && t.in_right);
       for (const auto& [image, px] : {std::pair{img.left, t.left}, std::pair{img.right, t.right}}) {
-        const double e = (test::dark_centroid(image, px, 9.5) - px).norm();
+        const double e = (test::dark_centroid(image, px, test::dot_window(rig.left.K(0, 0))) - px).norm();
         worst = std::max(worst, e);
         sum2 += e * e;
       }
@@ -60,7 +60,7 @@ TEST(TwinRender, DotCentroidsLandOnTheirProjectedCentres) {
       // sight: a few pixels in the image (so the check above was not on a flat membrane).
       const PointTruth rest = observe(rig, Eigen::Vector3d::Zero());
       const PointTruth now = observe(rig, surface.dot_positions()[15]);
-      EXPECT_GT((now.left - rest.left).norm(), 3);
+      EXPECT_GT((now.left - rest.left).norm(), 2);
     }
   }
 }

@@ -38,6 +38,12 @@ inline Eigen::Vector2d dark_centroid(const cv::Mat& img, const Eigen::Vector2d& 
   return {sx / sw, sy / sw};
 }
 
+// Radius (px) of the centroid window for a dot of diameter `dot_mm` seen at `distance_mm` with
+// focal length `f_px`: 1.6 times the dot's image radius, clear of neighbours and of the rim ring.
+inline double dot_window(double f_px, double dot_mm = 3.0, double distance_mm = 250.0) {
+  return 1.6 * f_px * dot_mm / 2 / distance_mm;
+}
+
 // The membrane scene's 31 dots: the 15 x 10 mm grid strictly inside the 39 mm disc.
 inline std::vector<Eigen::Vector2d> paper_dots(double a = 39, double px = 15, double py = 10) {
   std::vector<Eigen::Vector2d> dots;
