@@ -260,9 +260,9 @@ void run_rig(const TwinArgs& a) {
 }
 
 const char* kCsvHelp =
-    "\nGround truth (world mm: membrane rest plane z = 0, centre at the origin, z towards the "
-    "cameras;\npixels of the original, unrectified images, pixel centres at integers): "
-    "x,y,z,left_u,left_v,right_u,right_v,visible\n(visible: seen inside both images).";
+    " then x,y,z,left_u,left_v,right_u,right_v,visible:\nworld mm (membrane rest plane z = 0, centre at the "
+    "origin, z towards the cameras), pixels of the\noriginal unrectified images (pixel centres at integers), "
+    "visible = seen inside both images.";
 
 const Command command(60, [](CLI::App& root) {
   CLI::App* twin = root.add_subcommand(
@@ -288,7 +288,7 @@ const Command command(60, [](CLI::App& root) {
         std::string("The dotted membrane pushed away from the cameras by a point load, one frame per\n"
                     "deflection of the load point (mm). Reference shape: the clamped thin plate (Roark,\n"
                     "eq. 4.2), independent of the FEM estimator; the top face also slides by (t/2) grad w.\n"
-                    "truth.csv: frame,deflection_mm,node (scene dot id),") +
+                    "truth.csv: frame,deflection_mm,node (scene dot id)") +
             kCsvHelp + "\nExample: beatsim twin membrane -o out/m --deflection 0:0.5:5 --load 15,0");
     common(*cmd, *args, "membrane");
     cmd->add_option("--deflection", args->deflection, "Load-point deflections START:STEP:STOP, mm")
@@ -307,7 +307,7 @@ const Command command(60, [](CLI::App& root) {
                     "`beatsim calibrate`; the last frame shows the board flat in the membrane plane,\n"
                     "centred on the origin (for --world). poses.csv: frame, R (row-major, world from\n"
                     "board; corner (i,j) at (i*square, j*square, 0)), t (mm). corners.csv: frame,corner "
-                    "(row-major),") +
+                    "(row-major)") +
             kCsvHelp + "\nExample: beatsim twin chessboard -o out/calib --frames 20 --square 10");
     common(*cmd, *args, "membrane");
     cmd->add_option("--frames", args->frames, "Board poses, default 20");
@@ -324,7 +324,7 @@ const Command command(60, [](CLI::App& root) {
                     "trajectory x = 10 cos th, y = 10 sin th, z = 10 (cos th + sin th) mm at --speed\n"
                     "(mean mm/s), or beating (1.2 Hz with harmonics, respiration 0.25 Hz, patch bulging).\n"
                     "truth.csv: frame,time_s,point,u,v (material point on the patch, mm; point 0 is the\n"
-                    "centre, on a vessel),") +
+                    "centre, on a vessel)") +
             kCsvHelp + "\nExample: beatsim twin heart -o out/heart --frames 60 --motion trajectory");
     common(*cmd, *args, "heart_patch");
     cmd->add_option("--frames", args->frames, "Frames, default 60");
