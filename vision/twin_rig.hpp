@@ -11,17 +11,15 @@ struct TwinRigSpec {
   int image_width = 640;
   int image_height = 480;
   double distance = 250.0;  // mm, from the midpoint of the two cameras to the membrane centre
-  // mm; both cameras aim at the membrane centre (toe-in verge 2 atan(b / 2d) = 14.8 degrees).
-  // The widest baseline (in 5 mm steps, with this lens) for which a rectification with zero
-  // disparity at infinity (one cx for both views, as vision/rectify.hpp does, alpha 0) still
-  // holds all 31 dots in both rectified views: it must split the membrane's disparity f b / d
-  // between them. A wider baseline is more precise in depth but needs a rectifier that keeps a
-  // separate cx per view (measured: b = 100 mm, f = 1067 px then gives about 1.5x better dots).
-  double baseline = 65.0;
+  // mm; both cameras aim at the membrane centre (toe-in verge 2 atan(b / 2d) = 22.6 degrees),
+  // depth resolution d^2 / (f b) = 0.59 mm per pixel of disparity. The rectifier must then keep a
+  // separate cx per view (vision/rectify.hpp does): with one cx for both views (zero disparity at
+  // infinity) the membrane's disparity f b / d = 427 px cannot be split inside 640 px.
+  double baseline = 100.0;
   double elevation_deg = 12.0;  // the rig looks down on the membrane from this tilt about world x
-  // A 6 mm machine-vision lens on a 1/3" sensor read out at 640 x 480 (7.5 um effective pixels):
-  // f = 6 mm / 7.5 um = 800 px, a 44 x 33 degree field of view.
-  double lens_focal_mm = 6.0;
+  // An 8 mm machine-vision lens on a 1/3" sensor read out at 640 x 480 (7.5 um effective pixels):
+  // f = 8 mm / 7.5 um = 1066.7 px, a 33 x 25 degree field of view; the 78 mm disc spans 333 px.
+  double lens_focal_mm = 8.0;
   double pixel_pitch_um = 7.5;
   double focal_mismatch = 0.004;     // the right lens is 0.4 % longer (typical focal tolerance)
   double aspect_mismatch = 0.001;    // fy / fx - 1 (non-square pixels / sensor tilt)

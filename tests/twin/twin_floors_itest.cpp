@@ -169,7 +169,7 @@ TEST(TwinFloors, DotTrackerMeetsTheDotFloors) {
       GTEST_SKIP() << "rectification crops the membrane of a verged rig";
   DotTrackerParams params;
   params.track.blob.polarity = Polarity::dark;
-  params.track.blob.max_area = 400;  // px^2: a 3 mm dot is about 70 px^2 at 250 mm (f = 800 px)
+  params.track.blob.max_area = 400;  // px^2: a 3 mm dot is about 130 px^2 at 250 mm (f = 1067 px)
   DotTracker tracker(rect, m.dots, params);
   std::vector<Eigen::Vector3d> rest_est, rest_true;
   double sum3 = 0, sumd = 0, worst = 0;
