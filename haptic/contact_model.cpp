@@ -45,20 +45,18 @@ bool prepare_contact_model(ContactModel& m) {
 PointLaw point_law(const ContactModel& m, int face, const Eigen::Vector3d& w) {
   PointLaw law;
   const Eigen::Vector3i& t = m.surface.triangles[face];
-  double w2 = 0;
+  const int n = 3 * m.local.count;
   for (int a = 0; a < 3; ++a) {
     law.point += w[a] * m.surface.positions[t[a]];
     const int sa = m.local_slot[t[a]];
     if (sa < 0) continue;
     ++law.covered;
-    w2 += w[a] * w[a];
-    law.source += w[a] * m.local.f0.segment<3>(3 * sa);
+    law.unloaded.noalias() += w[a] * (m.compliance.block(3 * sa, 0, 3, n) * m.local.f0.head(n));
     for (int b = 0; b < 3; ++b) {
       const int sb = m.local_slot[t[b]];
       if (sb >= 0) law.compliance += w[a] * w[b] * m.compliance.block<3, 3>(3 * sa, 3 * sb);
     }
   }
-  if (w2 > 0) law.source /= w2;
   return law;
 }
 

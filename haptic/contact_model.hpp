@@ -30,16 +30,19 @@ struct ContactModel {
 bool prepare_contact_model(ContactModel& model);
 
 // The contact law at one point of the surface, barycentric weights w in face f, from the nodal
-// Norton model by virtual work: a point force F loads the nodes with w_i F, the point moves by
-// sum_i w_i du_i, so its compliance is W^T C W. Its source is the point force whose distribution
-// W F best matches the nodal forces, F0 = W^T f_c0 / W^T W (the paper's step 4 interpolates the
-// nodal forces; this normalisation makes a load the solve distributed come back exactly, and at a
-// node it is that node's force). Vertices outside c are held (zero compliance, no source).
+// Norton model by virtual work: a point force F loads the nodes with W F (W: 3|c| by 3, blocks
+// w_i I), the point moves by W^T du, so its compliance is W^T C W. The solve's contact loads f_c0
+// (the stylus's own load, which the session feeds back) are replaced by the current stylus force:
+// du = C (W F - f_c0), so the point sits at  p + W^T C (W F - f_c0). unloaded = W^T C f_c0 is how
+// far it springs back without them; anchor = p - unloaded is where the point would be with no
+// stylus load, which for the linear model does not change when a refresh only re-linearises.
+// Vertices outside c are held (zero compliance).
 struct PointLaw {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();       // the surface point at the solve, mm
-  Eigen::Matrix3d compliance = Eigen::Matrix3d::Zero();  // mm/N
-  Eigen::Vector3d source = Eigen::Vector3d::Zero();      // N, force the point carries at the solve
+  Eigen::Matrix3d compliance = Eigen::Matrix3d::Zero();  // W^T C W, mm/N
+  Eigen::Vector3d unloaded = Eigen::Vector3d::Zero();    // W^T C f_c0, mm
   int covered = 0;                                       // corners of f inside c
+  Eigen::Vector3d anchor() const { return point - unloaded; }
 };
 PointLaw point_law(const ContactModel& model, int face, const Eigen::Vector3d& w);
 

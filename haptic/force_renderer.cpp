@@ -21,14 +21,12 @@ void ForceRenderer::capture(const ContactModel* previous, const Contact& contact
 }
 
 void ForceRenderer::refresh(const ContactModel& next, const Contact& contact, double t) {
-  point_offset_.setZero();
-  source_offset_.setZero();
+  anchor_offset_.setZero();
   refresh_time_ = t;
   if (!captured_ || !next.valid || !contact.active || contact.triangle >= next.surface.triangle_count())
     return;
   const PointLaw after = point_law(next, contact.triangle, contact.bary);
-  point_offset_ = before_.point - after.point;
-  source_offset_ = before_.source - after.source;
+  anchor_offset_ = before_.anchor() - after.anchor();
   captured_ = false;
 }
 
@@ -40,12 +38,10 @@ RenderOutput ForceRenderer::render(const ContactModel& model, const Contact& con
   const PointLaw law = point_law(model, contact.triangle, contact.bary);
   const double remaining =
       config_.blend_time > 0 ? std::clamp(1 - (t - refresh_time_) / config_.blend_time, 0.0, 1.0) : 0.0;
-  const Eigen::Vector3d p = law.point + remaining * point_offset_;
-  const Eigen::Vector3d f0 = law.source + remaining * source_offset_;
-  const Eigen::Vector3d d = stylus - p;
+  const Eigen::Vector3d anchor = law.anchor() + remaining * anchor_offset_;
   const Eigen::Matrix3d A = Eigen::Matrix3d::Identity() + k_ * law.compliance;
-  const Eigen::Vector3d F = A.partialPivLu().solve(k_ * (d + law.compliance * f0));
-  out.surface_point = p;
+  const Eigen::Vector3d F = A.partialPivLu().solve(k_ * (stylus - anchor));
+  out.surface_point = anchor + law.compliance * F;
   if (F.dot(contact.normal) >= 0) return out;  // the tissue never pulls the stylus in
   out.device_force = -F;
   out.contact = true;

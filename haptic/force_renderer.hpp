@@ -1,15 +1,17 @@
 // haptic/force_renderer.hpp
 // Force at the stylus from the contact's point law, through a virtual coupling (Colgate, Stanley &
 // Brown 1995; Adams & Hannaford 1999): a spring k_c between the stylus x and the surface point,
-// in series with the tissue. With d = x - p the stylus offset from the surface point p at the
-// solve, the surface point moves by delta = C (F - f0) and the coupling carries F = k_c (d - delta),
-// so  F = (I + k_c C)^-1 k_c (d + C f0)  is the force the stylus exerts on the tissue; the device
-// gets -F, and never a pull (n . F > 0 releases). The series stiffness never exceeds k_c, and k_c
-// never exceeds the device's stable stiffness at 1 kHz, which keeps the sampled loop passive.
+// in series with the tissue. The point sits at a + C F (a: the law's anchor, C: its compliance,
+// F: the force the stylus exerts on the tissue) and the coupling carries F = k_c (x - a - C F), so
+//   F = (I + k_c C)^-1 k_c (x - a);
+// the device gets -F, and never a pull (n . F > 0 releases). The series stiffness never exceeds
+// k_c, and k_c never exceeds the device's stable stiffness at 1 kHz, which keeps the sampled loop
+// passive (b > K T / 2 with the device's own damping b).
 //
-// Multirate ([AH98]): a new solve moves p and f0 by a step. At the refresh the renderer takes the
-// offsets (old minus new) at the contact and lets them decay linearly over one refresh period, so
-// the force follows the 30 Hz model without 30 Hz steps. No allocation.
+// Multirate ([AH98]): a new solve may move the anchor (the boundary moved, the model changed). At
+// the refresh the renderer takes the offset (old minus new) at the contact and lets it decay
+// linearly over one refresh period, so the force follows the 30 Hz model without 30 Hz steps.
+// No allocation.
 #pragma once
 
 #include <Eigen/Core>
@@ -22,12 +24,12 @@ namespace beatsim::haptic {
 
 struct RenderConfig {
   double coupling_stiffness = 3.0;  // N/mm, clamped to the device's max_stiffness
-  double blend_time = 1.0 / 30;     // s, how long a refresh's step in the source is spread over
+  double blend_time = 1.0 / 30;     // s, how long a refresh's step in the anchor is spread over
 };
 
 struct RenderOutput {
   Eigen::Vector3d device_force = Eigen::Vector3d::Zero();   // N, on the stylus
-  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // p (blended), mm
+  Eigen::Vector3d surface_point = Eigen::Vector3d::Zero();  // the loaded surface point a + C F, mm
   bool contact = false;
 };
 
@@ -49,8 +51,7 @@ class ForceRenderer {
   double refresh_time_ = -1e300;
   bool captured_ = false;
   PointLaw before_;
-  Eigen::Vector3d point_offset_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d source_offset_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d anchor_offset_ = Eigen::Vector3d::Zero();
 };
 
 }  // namespace beatsim::haptic
