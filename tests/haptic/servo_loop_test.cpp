@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "fem/roark.hpp"
+#include "haptic/force_renderer.hpp"
 #include "haptic/latest_value.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
@@ -82,6 +83,43 @@ TEST(SyntheticMembrane, LocalModelEqualsAFullResolveAtEveryRefresh) {
   }
   std::printf("local model vs full re-solve: worst relative error %.3g\n", worst);
   EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Multirate, FeedingTheContactLoadBackLeavesTheRenderedForceUnchanged) {
+  // AH98: the 30 Hz solve re-linearises the linear model at the stylus's own load; the law the
+  // haptic loop renders must not change, wherever on the face the stylus is.
+  SyntheticMembrane m = membrane();
+  ContactModel before, after;
+  ContactFeedback fb;
+  fb.stylus = {5, 2, 0};
+  m.refresh(0, fb, 1, before);
+  ASSERT_TRUE(prepare_contact_model(before));
+  ForceRenderer r(phantom_premium_15a_limits(), {.coupling_stiffness = 3.0, .blend_time = 0});
+  GodObject g;
+  g.update(before.surface, {5, 2, 2});
+  const Eigen::Vector3d x(5, 2, -1.5);
+  const Contact c = g.update(before.surface, x);
+  ASSERT_TRUE(c.active);
+  const Eigen::Vector3d F = r.render(before, c, x, 0).device_force;
+  ASSERT_GT(F.norm(), 0.1);
+  fb.contact = true;
+  fb.triangle = c.triangle;
+  fb.bary = c.bary;
+  fb.force_on_tissue = -F;
+  m.refresh(0, fb, 2, after);
+  ASSERT_TRUE(prepare_contact_model(after));
+  double worst = 0;
+  for (const Eigen::Vector3d& w : {c.bary, Eigen::Vector3d(0.6, 0.3, 0.1), Eigen::Vector3d(0.1, 0.1, 0.8)}) {
+    Contact cw = c;
+    cw.bary = w;
+    const Eigen::Vector3d F0 = r.render(before, cw, x, 0).device_force;
+    const Eigen::Vector3d F1 = r.render(after, cw, x, 0).device_force;
+    worst = std::max(worst, (F1 - F0).norm() / F0.norm());
+  }
+  EXPECT_LT(worst, 1e-9);
+  // The surface did move under the load: the test is not trivially satisfied.
+  EXPECT_GT((point_law(after, c.triangle, c.bary).point - point_law(before, c.triangle, c.bary).point).norm(),
+            0.5);
 }
 
 // The coupled multirate system in simulated time: phantom + hand, 1 kHz pipeline, 30 Hz
