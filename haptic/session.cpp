@@ -1,5 +1,9 @@
 #include "haptic/session.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -21,6 +25,14 @@ struct TrackedFrame {
   bool valid = false;
   std::uint64_t sequence = 0;
 };
+
+// The vision and model threads run SCHED_FIFO below the servo loop when real time is asked for, so
+// other load on the machine does not starve them into the watchdog. Returns whether it worked.
+bool set_fifo(int priority) {
+  sched_param p{};
+  p.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
+}
 
 void sleep_until(double epoch, double t) {
   const double now = monotonic_seconds() - epoch;
@@ -98,7 +110,11 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
   ServoLoop loop(device, pipeline, models, servo, &feedback);
   std::atomic<bool> stop{false};
 
+  // Page faults stall a real-time thread: lock the process in memory when permitted.
+  summary.memory_locked = servo.realtime && mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+  std::atomic<int> fifo_threads{0};
   std::thread vision([&] {
+    if (servo.realtime && set_fifo(std::max(1, servo.priority - 30))) ++fifo_threads;
     for (std::uint64_t k = 1; !stop; ++k) {
       const double t = static_cast<double>(k) / cfg.camera_rate;
       sleep_until(epoch, t);
@@ -115,6 +131,7 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
   double solve_sum = 0;
   std::atomic<std::uint64_t> solves{0};
   std::thread fem([&] {
+    if (servo.realtime && set_fifo(std::max(1, servo.priority - 40))) ++fifo_threads;
     std::uint64_t seq = 2;
     for (std::uint64_t k = 1; !stop; ++k) {
       sleep_until(epoch, (static_cast<double>(k) + 0.5) / cfg.fem_rate);  // between frames
@@ -166,6 +183,8 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
   fem.join();
   drain();
   device.close();
+  if (summary.memory_locked) munlockall();
+  summary.worker_fifo = fifo_threads.load() == 2;
   summary.timing = loop.stats();
   summary.duration = cfg.duration;
   summary.models_rejected = gate.rejected();
@@ -216,6 +235,8 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"solve_ms_mean\": " << s.solve_ms_mean << ",\n"
       << "  \"solve_ms_max\": " << s.solve_ms_max << ",\n"
       << "  \"scheduling\": " << str(t.scheduling) << ",\n"
+      << "  \"vision_fem_threads_fifo\": " << (s.worker_fifo ? "true" : "false") << ",\n"
+      << "  \"memory_locked\": " << (s.memory_locked ? "true" : "false") << ",\n"
       << "  \"device\": " << str(s.device) << ",\n"
       << "  \"model\": " << str(s.model) << ",\n"
       << "  \"vision\": " << str(s.vision) << ",\n"

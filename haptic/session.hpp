@@ -42,6 +42,8 @@ struct SessionSummary {
   double solve_ms_mean = 0, solve_ms_max = 0;
   std::uint64_t contact_ticks = 0;
   std::string device, model, vision;
+  bool worker_fifo = false;    // vision and model threads got SCHED_FIFO (below the servo loop)
+  bool memory_locked = false;  // mlockall succeeded
 };
 
 // Runs a session; progress (once a second) goes to `progress` when not null. Throws
