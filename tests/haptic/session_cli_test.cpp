@@ -55,6 +55,22 @@ TEST(SessionCli, ScriptedDeviceFromCsv) {
   EXPECT_THAT(slurp(dir / "s.json"), HasSubstr("\"device\": \"scripted\""));
 }
 
+TEST(SessionCli, VisionDropOutTripsTheWatchdogAndKeepsTheLastGoodModel) {
+  const auto dir = scratch_dir("session_cli_dropout");
+  const auto r = run_beatsim("session --model synthetic --duration 1.5 --vision-dropout 0.5:0.4 --summary '" +
+                             (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = slurp(dir / "s.json");
+  auto number = [&](const std::string& key) {
+    const auto pos = json.find("\"" + key + "\": ");
+    return pos == std::string::npos ? -1.0 : std::stod(json.substr(pos + key.size() + 4));
+  };
+  EXPECT_GE(number("frames_invalid"), 8);
+  EXPECT_EQ(number("models_rejected"), number("frames_invalid"));
+  EXPECT_GE(number("watchdog_trips"), 1);
+  EXPECT_EQ(number("nonfinite_forces"), 0);
+}
+
 TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   auto r = run_beatsim("session --device wand --duration 1");
   EXPECT_EQ(r.exit_code, 2);
