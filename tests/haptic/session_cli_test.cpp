@@ -61,12 +61,15 @@ TEST(SessionCli, VisionDropOutTripsTheWatchdogAndKeepsTheLastGoodModel) {
                              (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string json = slurp(dir / "s.json");
+  SCOPED_TRACE(json);
   auto number = [&](const std::string& key) {
     const auto pos = json.find("\"" + key + "\": ");
     return pos == std::string::npos ? -1.0 : std::stod(json.substr(pos + key.size() + 4));
   };
   EXPECT_GE(number("frames_invalid"), 8);
-  EXPECT_EQ(number("models_rejected"), number("frames_invalid"));
+  // The model thread takes only the newest frame, so it may never see some invalid ones.
+  EXPECT_GE(number("models_rejected"), 1);
+  EXPECT_LE(number("models_rejected"), number("frames_invalid"));
   EXPECT_GE(number("watchdog_trips"), 1);
   EXPECT_EQ(number("nonfinite_forces"), 0);
 }
