@@ -94,7 +94,8 @@ void run(const SessionArgs& args) {
     std::cerr << "session: warning: model refreshes took " << s.solve_ms_mean
               << " ms on average, longer than the " << 1e3 / cfg.fem_rate
               << " ms FEM period; coarsen the mesh (--set mesh.edge_length=6) or use "
-              << "fewer --contact-nodes\n";
+              << "fewer --contact-nodes; the watchdog holds the force at zero while the model is older than "
+                 "200 ms\n";
   std::cout << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " ("
             << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
             << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "
@@ -116,8 +117,10 @@ const Command command(60, [](CLI::App& root) {
       "moves by a scripted beat (1.2 Hz, 1.5 mm lift, 1 mm tilt).\n"
       "Devices: phantom-sim (simulated PHANToM 1.5A, a hand pressing and sliding every 4 s) or\n"
       "scripted:FILE (CSV t_s,x_mm,y_mm,z_mm).\n"
-      "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
-      "--summary summary.json");
+      "The default 3 mm tet10 membrane (18k nodes) refreshes in about 0.25 s here, slower than the\n"
+      "200 ms watchdog, so no force is rendered; an 8 mm mesh refreshes in about 14 ms.\n"
+      "Example: beatsim session --scene membrane --set mesh.edge_length=8 --device phantom-sim "
+      "--duration 60 --log ticks.csv --summary summary.json");
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
   cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
