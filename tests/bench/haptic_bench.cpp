@@ -13,8 +13,7 @@ namespace beatsim::haptic {
 namespace {
 
 struct Fixture {
-  SyntheticMembrane membrane{{.rings = 20, .centre_stiffness = 0.39, .contact_nodes = 12},
-                             beating_rim(39)};
+  SyntheticMembrane membrane{{.rings = 20, .centre_stiffness = 0.39, .contact_nodes = 12}, beating_rim(39)};
   ContactModel model;
   Fixture() {
     ContactFeedback fb;
@@ -78,7 +77,8 @@ void BM_PaperCollision47(benchmark::State& state) {
   int i = 0;
   for (auto _ : state) {
     const double a = 0.01 * (i++ % 600);
-    benchmark::DoNotOptimize(paper_collision(nodes, forces, {20 * std::cos(a), 20 * std::sin(a), -0.1}, 0.05));
+    benchmark::DoNotOptimize(
+        paper_collision(nodes, forces, {20 * std::cos(a), 20 * std::sin(a), -0.1}, 0.05));
   }
 }
 BENCHMARK(BM_PaperCollision47);
