@@ -11,6 +11,7 @@
 
 #include "apps/command.hpp"
 #include "fem/roark.hpp"
+#include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "render/boundary_surface.hpp"
 #include "render/dent_model.hpp"
@@ -111,17 +112,17 @@ void run(const ViewArgs& a) {
     throw std::invalid_argument("--screenshot and --frames need --offscreen");
 
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
-  const std::vector<int> cells = !a.cells.empty() ? a.cells
-                                 : membrane       ? std::vector{24, 24, 2}
-                                                  : std::vector{32, 24, 4};
-  const mesh::TetMesh m = render::preview_mesh(scene, cells[0], cells[1], cells[2]);
+  // The scene's TetGen mesh, or with --cells the structured preview mesh (render/preview_mesh.hpp).
+  const mesh::TetMesh m = a.cells.empty() ? mesh::make_mesh(scene)
+                                          : render::preview_mesh(scene, a.cells[0], a.cells[1], a.cells[2]);
   const render::Surface surface = render::boundary_surface(m);
   const render::DentModel dent(surface, render::DentModel::vertices_of(surface, m.node_sets.at("top")),
                                membrane ? 8.0 : 10.0);
   const fem::Plate plate = plate_of(scene);
   const double top_z = dent.probe({0, 0, 1e3}).contact.z();
-  std::cerr << "view: " << scene.name << ", stand-in mesh " << m.tet_count() << " tets, surface "
-            << surface.vertices.rows() << " vertices, " << surface.triangles.rows() << " triangles\n";
+  std::cerr << "view: " << scene.name << (a.cells.empty() ? ", mesh " : ", preview mesh ") << m.tet_count()
+            << " tets, surface " << surface.vertices.rows() << " vertices, " << surface.triangles.rows()
+            << " triangles\n";
 
   render::ViewerOptions opt;
   opt.offscreen = a.offscreen;
@@ -280,8 +281,9 @@ const Command command(60, [](CLI::App& root) {
       "scalar bar; the force (N) is an arrow; the heads-up line shows rates and the force, and a\n"
       "warning appears above --safe-limit. Interactive: arrows, a/z and Ctrl+drag move the stylus;\n"
       "space pause, r reset, c collision, f force model, v record a session, q quit.\n"
-      "STAND-IN until the FEM and mesh branches are merged: a structured preview mesh, a Gaussian\n"
-      "dent under the stylus and the Roark force (heart patch: a clamped disc of its half-width);\n"
+      "The mesh is the scene's (mesh::make_mesh; --cells: a structured preview mesh). STAND-IN until\n"
+      "the FEM is wired in: a Gaussian dent under the stylus and the Roark force (heart patch: a\n"
+      "clamped disc of its half-width);\n"
       "dots (white; red = lost) are the scene's dots moved by the dent, lost under the stylus.\n"
       "Off screen (under xvfb-run) a scripted press runs for --duration: --screenshot, PNG --frames\n"
       "for movies, --record a session (1 kHz samples), --vtk a .vtu/.pvd volume series.\n"
@@ -304,7 +306,9 @@ const Command command(60, [](CLI::App& root) {
       ->capture_default_str();
   cmd->add_option("--width", args->width, "Window width, pixels")->capture_default_str();
   cmd->add_option("--height", args->height, "Window height, pixels")->capture_default_str();
-  cmd->add_option("--cells", args->cells, "Preview mesh cells NX NY NZ (6 tets each)")->expected(3);
+  cmd->add_option("--cells", args->cells,
+                  "Use a structured preview mesh of NX NY NZ cells (6 tets each) instead of TetGen's")
+      ->expected(3);
   cmd->callback([args] { run(*args); });
 });
 

@@ -1,8 +1,8 @@
 // Render benchmarks (run under xvfb-run): frame time of the viewer updating the surface of a
 // 100 000-tet heart patch in place, off screen, alone and with a 1 kHz "haptic" thread running;
 // and the cost of boundary extraction and .vtu output at that size. Floor: frame <= 33 ms.
-// The mesh is render::preview_mesh (64 x 48 x 6 cells x 6 = 110 592 tets) until mesh::make_mesh
-// is merged; the deformation is the stand-in dent (render/dent_model.hpp).
+// The mesh is the scene's heart patch from mesh::make_mesh (TetGen) with linear tets and the edge
+// length that gives >= 100 000 tets; the deformation is the stand-in dent (render/dent_model.hpp).
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "fem/roark.hpp"
+#include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "render/boundary_surface.hpp"
 #include "render/dent_model.hpp"
@@ -23,8 +24,20 @@
 namespace {
 using namespace beatsim;
 
+mesh::TetMesh heart_patch_100k() {
+  mesh::Scene s = mesh::load_scene("heart_patch");
+  s.mesh.order = 1;
+  s.mesh.edge_length = 2.0;  // mm
+  mesh::TetMesh m = mesh::make_mesh(s);
+  while (m.tet_count() < 100000) {  // a finer surface if TetGen made fewer
+    s.mesh.edge_length *= 0.9;
+    m = mesh::make_mesh(s);
+  }
+  return m;
+}
+
 struct HeartPatch {
-  mesh::TetMesh mesh = render::preview_mesh(mesh::load_scene("heart_patch"), 64, 48, 6);
+  mesh::TetMesh mesh = heart_patch_100k();
   render::Surface surface = render::boundary_surface(mesh);
   render::DentModel dent{surface, render::DentModel::vertices_of(surface, mesh.node_sets.at("top")), 10.0};
 };
