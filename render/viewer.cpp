@@ -286,7 +286,8 @@ struct Viewer::Impl {
   void set_hud(const HudInfo& h) {
     last_hud = h;
     const std::string line = "vision " + number(h.vision_fps, 1) + " fps | FEM " + number(h.fem_hz, 1) +
-                             " Hz | haptic " + number(h.haptic_hz, 0) + " Hz | " + force_text +
+                             " Hz | haptic " + number(h.haptic_hz, 0) + " Hz | " + force_text + " (arrow " +
+                             number(opt.force_mm_per_N, 0) + " mm/N)" +
                              (h.status.empty() ? "" : " | " + h.status);
     hud->SetInput(line.c_str());
   }
