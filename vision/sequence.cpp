@@ -7,37 +7,62 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
-#include <regex>
 
 namespace beatsim::vision {
 namespace {
 
-bool is_printf_pattern(const std::string& p) { return std::regex_search(p, std::regex("%0?[0-9]*d")); }
+// The one "%d" / "%0Nd" of a printf pattern: position and length of the spec, zero pad, width.
+// (Parsed by hand: no user-controlled printf format, and GCC 12 warns falsely on std::regex.)
+struct IndexSpec {
+  size_t pos = std::string::npos, len = 0, width = 0;
+  bool zero = false;
+};
+IndexSpec find_index_spec(const std::string& p) {
+  for (size_t i = p.find('%'); i != std::string::npos; i = p.find('%', i + 1)) {
+    size_t j = i + 1;
+    IndexSpec s;
+    if (j < p.size() && p[j] == '0') s.zero = true, ++j;
+    while (j < p.size() && std::isdigit(static_cast<unsigned char>(p[j])))
+      s.width = s.width * 10 + static_cast<size_t>(p[j++] - '0');
+    if (j < p.size() && p[j] == 'd') {
+      s.pos = i;
+      s.len = j + 1 - i;
+      return s;
+    }
+  }
+  return {};
+}
 
-// Formats the one %d / %0Nd of the pattern by hand (no user-controlled printf format string).
+bool is_printf_pattern(const std::string& p) { return find_index_spec(p).pos != std::string::npos; }
+
 std::string format_index(const std::string& pattern, int i) {
-  static const std::regex re("%(0?)([0-9]*)d");
-  std::smatch m;
-  if (!std::regex_search(pattern, m, re)) return pattern;
+  const IndexSpec s = find_index_spec(pattern);
+  if (s.pos == std::string::npos) return pattern;
   std::string num = std::to_string(i);
-  const size_t width = m[2].length() ? std::stoul(m[2]) : 0;
-  if (num.size() < width) num.insert(0, width - num.size(), m[1].length() ? '0' : ' ');
-  return m.prefix().str() + num + m.suffix().str();
+  if (num.size() < s.width) num.insert(0, s.width - num.size(), s.zero ? '0' : ' ');
+  return pattern.substr(0, s.pos) + num + pattern.substr(s.pos + s.len);
 }
 
 bool is_video(const std::string& name) {
-  static const std::regex re(".*\\.(mp4|avi|mov|mkv|m4v|webm)$", std::regex::icase);
-  return std::regex_match(name, re);
+  std::string ext = std::filesystem::path(name).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* v : {".mp4", ".avi", ".mov", ".mkv", ".m4v", ".webm"})
+    if (ext == v) return true;
+  return false;
 }
 
 // The last run of digits in the file name, or -1.
 long trailing_number(const std::string& file) {
   const std::string name = std::filesystem::path(file).filename().string();
-  static const std::regex re("([0-9]+)[^0-9]*$");
-  std::smatch m;
-  if (!std::regex_search(name, m, re)) return -1;
-  return std::stol(m[1]);
+  size_t end = name.size();
+  while (end > 0 && !std::isdigit(static_cast<unsigned char>(name[end - 1]))) --end;
+  if (end == 0) return -1;
+  size_t begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(name[begin - 1]))) --begin;
+  return std::stol(name.substr(begin, std::min<size_t>(end - begin, 15)));
 }
 
 void to_gray(const cv::Mat& in, cv::Mat& out) {
