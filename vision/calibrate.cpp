@@ -7,9 +7,9 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
-#include <regex>
 
 namespace beatsim::vision {
 namespace {
@@ -60,15 +60,22 @@ double median(std::vector<double> v) {
 }  // namespace
 
 BoardSpec BoardSpec::parse(const std::string& text, double square_mm) {
-  static const std::regex re("(circles)?([0-9]+)x([0-9]+)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
+  // "[circles]COLSxROWS", parsed by hand (GCC 12 warns falsely on std::regex under ASan).
+  const std::string prefix = "circles";
+  const bool circles = text.rfind(prefix, 0) == 0;
+  const std::string dims = circles ? text.substr(prefix.size()) : text;
+  const size_t x = dims.find('x');
+  const auto digits = [](const std::string& d) {
+    return !d.empty() && d.size() < 4 &&
+           std::all_of(d.begin(), d.end(), [](unsigned char c) { return std::isdigit(c) != 0; });
+  };
+  if (x == std::string::npos || !digits(dims.substr(0, x)) || !digits(dims.substr(x + 1)))
     throw CalibrationError("--board '" + text +
                            "': expected COLSxROWS (chessboard inner corners, e.g. 9x6) "
                            "or circlesCOLSxROWS (dot grid, e.g. circles6x6)");
   BoardSpec b;
-  b.kind = m[1].matched ? Kind::circles : Kind::chessboard;
-  b.pattern = cv::Size(std::stoi(m[2]), std::stoi(m[3]));
+  b.kind = circles ? Kind::circles : Kind::chessboard;
+  b.pattern = cv::Size(std::stoi(dims.substr(0, x)), std::stoi(dims.substr(x + 1)));
   if (b.pattern.width < 2 || b.pattern.height < 2 || b.pattern.width > 100 || b.pattern.height > 100)
     throw CalibrationError("--board '" + text + "': each dimension must be between 2 and 100");
   if (!(square_mm > 0) || !std::isfinite(square_mm))

@@ -5,7 +5,6 @@
 
 #include <Eigen/Geometry>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include "tests/support/test_support.hpp"
@@ -72,10 +71,14 @@ void expect_rig_error(const std::string& text, const std::string& needle) {
   }
 }
 
-// Replaces the block of one key (up to the next top-level key) with `replacement`.
+// Replaces the block of one key (its line and the indented lines after it) with `replacement`.
 std::string replace_key(const std::string& text, const std::string& key, const std::string& replacement) {
-  const std::regex block("\n" + key + ":[^\n]*(\n   [^\n]*)*");
-  return std::regex_replace(text, block, replacement.empty() ? std::string() : "\n" + replacement);
+  const size_t start = text.find("\n" + key + ":");
+  if (start == std::string::npos) return text;
+  size_t end = text.find('\n', start + 1);
+  while (end != std::string::npos && text.compare(end, 4, "\n   ") == 0) end = text.find('\n', end + 1);
+  const std::string tail = end == std::string::npos ? std::string() : text.substr(end);
+  return text.substr(0, start) + (replacement.empty() ? std::string() : "\n" + replacement) + tail;
 }
 
 TEST(Rig, NamesAMissingKey) {
