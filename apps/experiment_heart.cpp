@@ -187,10 +187,11 @@ Result trajectory(const Options& o) {
   std::filesystem::create_directories(dir);
   const auto texture = std::make_shared<const vision::HeartTexture>(shape, o.seed + 6);
   const vision::PaperTrajectory traj;  // x = 10 cos, y = 10 sin, z = 10 (cos + sin) mm at 50 mm/s
+  // 60 frames a loop (about 34 fps at 50 mm/s); --quick follows the first third of the loop.
+  const double fps = 60 / traj.period();
   const int frames = o.quick ? 20 : 60;
-  const double fps = frames / traj.period();  // one loop of the trajectory
-  progress(kName, "one loop of the paper's trajectory: " + std::to_string(frames) + " frames at " +
-                      std::to_string(fps) + " fps, " + std::to_string(traj.speed) + " mm/s");
+  progress(kName, "the paper's trajectory: " + std::to_string(frames) + " frames at " + std::to_string(fps) +
+                      " fps, " + std::to_string(traj.speed) + " mm/s");
   const Track tr = follow(
       kName, rig, rectifier, o, texture,
       [&](double t) {

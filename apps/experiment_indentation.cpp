@@ -101,7 +101,6 @@ Result indentation(const Options& o) {
   const mesh::TetMesh est = mesh::make_mesh(scene);
   const std::vector<int>& dot_nodes = est.set("dots");
   const std::vector<int>& clamp = est.set("clamp");
-  fem::VisionDrivenSolver driven(est, scene.material, clamp, dot_nodes);
   const fem::FemModel clamped(est, scene.material, fem::Constraints().clamp(clamp));
   std::vector<int> candidates;
   for (int n : est.set("top"))
@@ -164,6 +163,8 @@ Result indentation(const Options& o) {
     dot_params.track.blob.polarity = vision::Polarity::dark;
     dot_params.track.blob.max_area = 400;
     vision::DotTracker tracker(rectifier, g.dots, dot_params);
+    // A fresh solver per load case: each run starts at rest (the jump guard follows one run).
+    fem::VisionDrivenSolver driven(est, scene.material, clamp, dot_nodes);
     vision::Imaging imaging;
     imaging.supersample = o.supersample;
     std::unique_ptr<vision::TwinRenderer> renderer;
@@ -278,8 +279,8 @@ Result indentation(const Options& o) {
     }
     const std::string prefix = std::string(kName) + "." + lc.name + ".";
     if (!disp_err.empty()) result.metrics[prefix + "center_disp_rms_mm"] = rms(disp_err);
-    result.metrics[prefix + "force_fem_rms_rel"] = rms(fem_rel);
-    result.metrics[prefix + "force_fem_regularised_rms_rel"] = rms(reg_rel);
+    result.metrics[prefix + "force_fem_rms_rel"] = rms(reg_rel);
+    result.metrics[prefix + "force_fem_prescribed_rms_rel"] = rms(fem_rel);
     result.metrics[prefix + "force_roark_rms_rel"] = rms(roark_rel);
     if (!dot_rms.empty()) {
       result.metrics[prefix + "dot_position_rms_mm"] = rms(dot_rms);
@@ -288,16 +289,20 @@ Result indentation(const Options& o) {
     if (!recorded) result.metrics[prefix + "reference_stiffness_N_per_mm"] = k_ref;
     if (lc.name == "centre") {
       if (!disp_err.empty()) result.metrics["indentation.center_disp_rms_mm"] = rms(disp_err);
-      result.metrics["indentation.force_fem_rms_rel"] = rms(fem_rel);
-      result.metrics["indentation.force_fem_regularised_rms_rel"] = rms(reg_rel);
+      // The FEM force from vision is the regularised estimate (fem/force_estimator.hpp): prescribing
+      // the noisy dot positions as displacements turns tracking noise into stiffness times noise,
+      // which the prescribed estimate below shows.
+      result.metrics["indentation.force_fem_rms_rel"] = rms(reg_rel);
+      result.metrics["indentation.force_fem_prescribed_rms_rel"] = rms(fem_rel);
       result.metrics["indentation.force_roark_rms_rel"] = rms(roark_rel);
     }
 
     md << "### Load " << lc.name << " at (" << lc.centre.x() << ", " << lc.centre.y() << ") mm\n\n";
     if (!disp_err.empty())
       md << "- centre node displacement, vision vs robot: RMS " << rms(disp_err) << " mm\n";
-    md << "- force RMS error relative to the sensor (1-5 mm): FEM " << 100 * rms(fem_rel)
-       << " %, FEM regularised " << 100 * rms(reg_rel) << " %, Roark " << 100 * rms(roark_rel) << " %\n";
+    md << "- force RMS error relative to the sensor (1-5 mm): FEM (regularised estimate) "
+       << 100 * rms(reg_rel) << " %, Roark " << 100 * rms(roark_rel) << " %, FEM with the dots prescribed "
+       << 100 * rms(fem_rel) << " % (tracking noise times the local stiffness of a node)\n";
     if (!dot_rms.empty())
       md << "- dots: 3-D position RMS " << rms(dot_rms) << " mm, displacement RMS " << rms(disp_rms)
          << " mm\n";
@@ -324,8 +329,8 @@ Result indentation(const Options& o) {
       render::write_xy_chart(fig7,
                              {"Force (paper Fig. 7), load " + lc.name, "robot deflection (mm)", "force (N)"},
                              {{"force sensor", robot, sensor, render::SeriesStyle::points, {}},
-                              {"FEM from vision", robot, fem_f, render::SeriesStyle::line, {}},
-                              {"FEM regularised from vision", robot, reg_f, render::SeriesStyle::line, {}},
+                              {"FEM, dots prescribed", robot, fem_f, render::SeriesStyle::line, {}},
+                              {"FEM from vision (regularised)", robot, reg_f, render::SeriesStyle::line, {}},
                               {"Roark from vision", robot, roark_f, render::SeriesStyle::line, {}}});
       md << "\n![Figure 6](" << kName << "/" << fig6.filename().string() << ") ![Figure 7](" << kName << "/"
          << fig7.filename().string() << ")\n";
