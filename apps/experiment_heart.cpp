@@ -175,17 +175,33 @@ std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which)
   };
 }
 
+// What both heart experiments set up: the scene's patch, the rig, its rectifier, the texture.
+struct HeartSetup {
+  mesh::Scene scene;
+  vision::HeartPatchShape shape;
+  vision::StereoRig rig;
+  std::unique_ptr<vision::Rectifier> rectifier;
+  std::shared_ptr<const vision::HeartTexture> texture;
+  std::filesystem::path dir;
+
+  HeartSetup(const Options& o, const char* name)
+      : scene(mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides)),
+        shape(shape_of(scene)),
+        rig(vision::read_rig(scene.rig)),
+        rectifier(std::make_unique<vision::Rectifier>(rig)),
+        texture(std::make_shared<const vision::HeartTexture>(shape, o.seed + 6)),
+        dir(o.out / name) {
+    std::filesystem::create_directories(dir);
+  }
+};
+
 }  // namespace
 
 Result trajectory(const Options& o) {
   constexpr const char* kName = "trajectory";
-  const mesh::Scene scene = mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides);
-  const vision::HeartPatchShape shape = shape_of(scene);
-  const vision::StereoRig rig = vision::read_rig(scene.rig);
-  const vision::Rectifier rectifier(rig);
-  const std::filesystem::path dir = o.out / kName;
-  std::filesystem::create_directories(dir);
-  const auto texture = std::make_shared<const vision::HeartTexture>(shape, o.seed + 6);
+  const HeartSetup h(o, kName);
+  const auto& [scene, shape, rig, rectifier_ptr, texture, dir] = h;
+  const vision::Rectifier& rectifier = *rectifier_ptr;
   const vision::PaperTrajectory traj;  // x = 10 cos, y = 10 sin, z = 10 (cos + sin) mm at 50 mm/s
   // 60 frames a loop (about 34 fps at 50 mm/s); --quick follows the first third of the loop.
   const double fps = 60 / traj.period();
@@ -232,13 +248,9 @@ Result trajectory(const Options& o) {
 
 Result beating(const Options& o) {
   constexpr const char* kName = "beating";
-  const mesh::Scene scene = mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides);
-  const vision::HeartPatchShape shape = shape_of(scene);
-  const vision::StereoRig rig = vision::read_rig(scene.rig);
-  const vision::Rectifier rectifier(rig);
-  const std::filesystem::path dir = o.out / kName;
-  std::filesystem::create_directories(dir);
-  const auto texture = std::make_shared<const vision::HeartTexture>(shape, o.seed + 6);
+  const HeartSetup h(o, kName);
+  const auto& [scene, shape, rig, rectifier_ptr, texture, dir] = h;
+  const vision::Rectifier& rectifier = *rectifier_ptr;
   const double fps = scene.rates.camera;
   const double seconds = o.quick ? 8.0 : 20.0;
   const int frames = static_cast<int>(seconds * fps);

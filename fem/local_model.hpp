@@ -26,7 +26,7 @@ struct LocalModel {
   std::array<Eigen::Vector3d, kMaxNodes> rest{};  // rest positions of c (world, mm)
   Matrix stiffness = Matrix::Zero();              // K*_cc (N/mm); top-left 3 count x 3 count in use
   Vector u0 = Vector::Zero();                     // u_c0 (mm), node-major: x0 y0 z0 x1 ...
-  Vector f0 = Vector::Zero();                     // f_c0 (N), force the nodes exert on their driver
+  Vector f0 = Vector::Zero();                     // f_c0 (N), force applied to the nodes in that solve
   double time = 0;                                // s, time of the solve that produced it
   std::uint64_t sequence = 0;                     // increments with every refresh; 0 = never solved
 

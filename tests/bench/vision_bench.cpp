@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 #include <random>
 
+#include "tests/vision/render_dots.hpp"
 #include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
@@ -21,21 +22,6 @@
 namespace {
 
 using namespace beatsim::vision;
-
-StereoRig membrane_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 800, 0, 318, 0, 800, 242, 0, 0, 1;
-  rig.right.K << 805, 0, 325, 0, 804, 236, 0, 0, 1;
-  rig.left.D << -0.12, 0.05, 0.0005, -0.0003, 0;
-  rig.right.D << -0.1, 0.04, -0.0004, 0.0002, 0;
-  rig.R = Eigen::AngleAxisd(0.12, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  rig.T << -60, 0.3, 4;
-  rig.R_wl = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  rig.t_wl << -30, 0, 250;
-  return rig;
-}
 
 std::vector<Eigen::Vector2d> layout31() {
   std::vector<Eigen::Vector2d> d;
@@ -58,7 +44,7 @@ cv::Mat draw(const Camera& cam, const StereoRig& rig, bool right, const std::vec
 }
 
 struct DotScene {
-  StereoRig rig = membrane_rig();
+  StereoRig rig = beatsim::vision::test_render::membrane_rig();
   Rectifier rect{rig};
   std::vector<Eigen::Vector2d> dots = layout31();
   cv::Mat left = draw(rig.left, rig, false, dots), right = draw(rig.right, rig, true, dots);

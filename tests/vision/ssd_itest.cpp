@@ -1,6 +1,7 @@
 // tests/vision/ssd_itest.cpp: the SSD tracker on a textured patch moved along the paper's
 // trajectory. The images are rendered here by
 // an independent model (per-pixel rays from cv::undistortPoints, a procedural texture on a plane).
+#include "tests/vision/render_dots.hpp"
 #include "vision/ssd_tracker.hpp"
 
 #include <gtest/gtest.h>
@@ -17,21 +18,6 @@
 
 namespace beatsim::vision {
 namespace {
-
-StereoRig patch_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 800, 0, 318, 0, 800, 242, 0, 0, 1;
-  rig.right.K << 805, 0, 325, 0, 804, 236, 0, 0, 1;
-  rig.left.D << -0.12, 0.05, 0.0005, -0.0003, 0;
-  rig.right.D << -0.1, 0.04, -0.0004, 0.0002, 0;
-  rig.R = Eigen::AngleAxisd(0.12, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  rig.T << -60, 0.3, 4;
-  rig.R_wl = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  rig.t_wl << -30, 0, 250;
-  return rig;
-}
 
 cv::Mat to_cv(const Eigen::MatrixXd& e) {
   cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
@@ -116,7 +102,7 @@ Eigen::Vector3d trajectory(int k) {
 }
 
 TEST(SsdTracker, FollowsTheTrajectoryWithinFloor) {
-  const StereoRig rig = patch_rig();
+  const StereoRig rig = test_render::membrane_rig();
   const Rectifier rect(rig);
   const Eigen::Matrix3d Rlw = rig.R_wl.transpose();
   const Eigen::Vector3d tlw = -Rlw * rig.t_wl;

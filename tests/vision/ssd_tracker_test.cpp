@@ -2,6 +2,7 @@
 // tracker on a textured patch moved along the paper's trajectory. The images are rendered here by
 // an independent model (per-pixel rays from cv::undistortPoints, a procedural texture on a plane).
 #include "vision/ssd_tracker.hpp"
+#include "tests/vision/render_dots.hpp"
 
 #include <gtest/gtest.h>
 
@@ -18,23 +19,8 @@
 namespace beatsim::vision {
 namespace {
 
-StereoRig patch_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 800, 0, 318, 0, 800, 242, 0, 0, 1;
-  rig.right.K << 805, 0, 325, 0, 804, 236, 0, 0, 1;
-  rig.left.D << -0.12, 0.05, 0.0005, -0.0003, 0;
-  rig.right.D << -0.1, 0.04, -0.0004, 0.0002, 0;
-  rig.R = Eigen::AngleAxisd(0.12, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  rig.T << -60, 0.3, 4;
-  rig.R_wl = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  rig.t_wl << -30, 0, 250;
-  return rig;
-}
-
 TEST(SsdTracker, BadSeedAndSizeAreClearErrors) {
-  const Rectifier rect(patch_rig());
+  const Rectifier rect(test_render::membrane_rig());
   SsdTracker tracker(rect);
   const cv::Mat img(480, 640, CV_8U, cv::Scalar(0));
   EXPECT_THROW(tracker.init(img, img, {2, 2}), std::invalid_argument);
