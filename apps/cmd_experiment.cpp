@@ -20,6 +20,19 @@ void add_common(CLI::App& cmd, experiments::Options& o) {
   cmd.add_flag("!--no-charts", o.charts, "Skip the PNG charts (they need an X server, e.g. xvfb-run)");
 }
 
+// Recorded stereo frames in place of the twin, for the SSD experiments.
+void add_recorded(CLI::App& cmd, experiments::Options& o) {
+  auto* l =
+      cmd.add_option("--left", o.left, "Recorded left images (printf pattern or glob) in place of the twin");
+  cmd.add_option("--right", o.right, "Recorded right images")->needs(l);
+  cmd.add_option("--stereo-video", o.stereo_video,
+                 "A side-by-side stereo video (left | right) in place of the twin")
+      ->excludes(l);
+  cmd.add_option("--rig", o.rig, "Rig file of the recorded frames (beatsim calibrate or beatsim rig import)");
+  cmd.add_option("--seed-px", o.seed_px, "U,V: the pixel to track in the first left image as recorded");
+  cmd.add_option("--fps", o.fps, "Frame rate of the recorded frames")->capture_default_str();
+}
+
 void print(const experiments::Result& r) {
   for (const auto& [key, value] : r.metrics) std::cout << key << " = " << value << "\n";
 }
@@ -50,6 +63,9 @@ const Command command(30, [](CLI::App& root) {
   auto tra = std::make_shared<experiments::Options>();
   CLI::App* b = cmd->add_subcommand("trajectory", "Experiment 5.2 (paper Fig. 9): one loop, 60 frames");
   add_common(*b, *tra);
+  add_recorded(*b, *tra);
+  b->add_option("--robot", tra->robot_csv,
+                "CSV frame,x_mm,y_mm,z_mm: the commanded motion per recorded frame");
   b->callback([tra] { print(experiments::trajectory(*tra)); });
 
   auto bea = std::make_shared<experiments::Options>();
@@ -61,6 +77,7 @@ const Command command(30, [](CLI::App& root) {
                 "synthetic (pulsatile model), uestc-invivo, uestc-phantom (recorded heart motion from "
                 "../shared/data) or a CSV with columns frame,poi_x,poi_y,poi_z (mm, 25 fps)")
       ->capture_default_str();
+  add_recorded(*c, *bea);
   c->callback([bea] { print(experiments::beating(*bea)); });
 });
 

@@ -1,5 +1,6 @@
 // Experiment 5.2 (tracking a point on the textured foam heart in 3-D) and the beating heart
 // (paper Fig. 11) with prediction of the target's motion, beyond the paper.
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -14,6 +15,7 @@
 #include "vision/motion_prediction.hpp"
 #include "vision/rectify.hpp"
 #include "vision/rig.hpp"
+#include "vision/sequence.hpp"
 #include "vision/ssd_tracker.hpp"
 #include "vision/twin.hpp"
 #include "vision/twin_heart.hpp"
@@ -122,11 +124,15 @@ std::filesystem::path write_track_pvd(const std::filesystem::path& dir, const st
   render::PvdSeries pvd(dir / (stem + ".pvd"));
   for (size_t i = 0; i < tr.time.size(); ++i) {
     const auto k = static_cast<Eigen::Index>(i);
-    Eigen::MatrixX3d pts(2, 3);
+    // The tracked point, and the true one where it is known (not on recorded frames).
+    const bool truth = tr.truth.row(k).allFinite();
+    Eigen::MatrixX3d pts(truth ? 2 : 1, 3);
     pts.row(0) = tr.tracked.row(k);
-    pts.row(1) = tr.truth.row(k);
+    if (truth) pts.row(1) = tr.truth.row(k);
+    std::vector<std::uint8_t> valid{tr.valid[i]};
+    if (truth) valid.push_back(1);
     const std::string file = stem + "_" + std::to_string(i) + ".vtp";
-    render::write_points_vtp(dir / file, pts, {tr.valid[i], 1});
+    render::write_points_vtp(dir / file, pts, valid);
     pvd.add(tr.time[i], file);
   }
   pvd.flush();
@@ -175,6 +181,78 @@ std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which)
   };
 }
 
+// Follows the pixel `seed_px` ("U,V", first left image as recorded) through recorded frames with
+// the SSD tracker; with no truth, the truth columns repeat the track.
+Track follow_recorded(const std::string& name, const Options& o, const vision::StereoRig& rig,
+                      const vision::Rectifier& rectifier) {
+  const auto comma = o.seed_px.find(',');
+  Eigen::Vector2d seed;
+  try {
+    if (comma == std::string::npos) throw std::invalid_argument("no comma");
+    seed = {std::stod(o.seed_px.substr(0, comma)), std::stod(o.seed_px.substr(comma + 1))};
+  } catch (const std::logic_error&) {
+    throw std::invalid_argument("--seed-px '" + o.seed_px +
+                                "': expected U,V, a pixel of the first left image");
+  }
+  if (!(o.fps > 0)) throw std::invalid_argument("--fps must be positive");
+  vision::StereoSequence frames = o.stereo_video.empty()
+                                      ? vision::StereoSequence::pair(o.left, o.right)
+                                      : vision::StereoSequence::side_by_side(o.stereo_video);
+  vision::SsdTracker tracker(rectifier);
+  Track tr;
+  std::vector<Eigen::Vector3d> points;
+  cv::Mat left, right;
+  for (int i = 0; frames.next(left, right); ++i) {
+    if (left.cols != rig.image_width || left.rows != rig.image_height)
+      throw std::invalid_argument(frames.describe() + ": frame " + std::to_string(i) + " is " +
+                                  std::to_string(left.cols) + "x" + std::to_string(left.rows) +
+                                  ", the rig says " + std::to_string(rig.image_width) + "x" +
+                                  std::to_string(rig.image_height));
+    const vision::TrackedPoint& p = i == 0 ? tracker.init(left, right, seed) : tracker.track(left, right);
+    tr.time.push_back(i / o.fps);
+    tr.valid.push_back(p.valid);
+    tr.sharpness.push_back(p.quality);
+    points.push_back(p.world);
+    if (i % 30 == 0) progress(name, "recorded frame " + std::to_string(i + 1) + (p.valid ? "" : " (lost)"));
+  }
+  if (points.empty()) throw std::invalid_argument(frames.describe() + ": no frames");
+  tr.tracked.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i)
+    tr.tracked.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  tr.truth = tr.tracked;
+  return tr;
+}
+
+// Reads a robot CSV "frame,x_mm,y_mm,z_mm" (commanded positions, frames 0, 1, ...).
+Eigen::MatrixX3d read_robot_csv(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file + ": cannot read");
+  std::string line;
+  std::getline(in, line);
+  if (line != "frame,x_mm,y_mm,z_mm")
+    throw std::invalid_argument(file + ": expected the header 'frame,x_mm,y_mm,z_mm', got '" + line + "'");
+  std::vector<Eigen::Vector3d> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::stringstream ss(line);
+    std::string cell;
+    double v[4];
+    for (double& x : v) {
+      if (!std::getline(ss, cell, ','))
+        throw std::invalid_argument(file + ": line " + std::to_string(n) + " is short");
+      try {
+        x = std::stod(cell);
+      } catch (const std::logic_error&) {
+        throw std::invalid_argument(file + ": line " + std::to_string(n) + ": '" + cell +
+                                    "' is not a number");
+      }
+    }
+    rows.emplace_back(v[1], v[2], v[3]);
+  }
+  Eigen::MatrixX3d m(static_cast<Eigen::Index>(rows.size()), 3);
+  for (size_t i = 0; i < rows.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
+  return m;
+}
+
 // What both heart experiments set up: the scene's patch, the rig, its rectifier, the texture.
 struct HeartSetup {
   mesh::Scene scene;
@@ -187,7 +265,7 @@ struct HeartSetup {
   HeartSetup(const Options& o, const char* name)
       : scene(mesh::load_scene(o.scene.empty() ? "heart_patch" : o.scene, o.overrides)),
         shape(shape_of(scene)),
-        rig(vision::read_rig(scene.rig)),
+        rig(vision::read_rig(!o.rig.empty() ? o.rig : scene.rig.string())),
         rectifier(std::make_unique<vision::Rectifier>(rig)),
         texture(std::make_shared<const vision::HeartTexture>(shape, o.seed + 6)),
         dir(o.out / name) {
@@ -206,22 +284,40 @@ Result trajectory(const Options& o) {
   // 60 frames a loop (about 34 fps at 50 mm/s); --quick follows the first third of the loop.
   const double fps = 60 / traj.period();
   const int frames = o.quick ? 20 : 60;
-  progress(kName, "the paper's trajectory: " + std::to_string(frames) + " frames at " + std::to_string(fps) +
-                      " fps, " + std::to_string(traj.speed) + " mm/s");
-  const Track tr = follow(
-      kName, rig, rectifier, o, texture,
-      [&](double t) {
-        vision::HeartState s;
-        s.t = traj.position(t);
-        return s;
-      },
-      frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); },
-      [](double, const Eigen::Vector3d&) {});
-  int valid = 0;
-  const double err = tracking_rms(tr, &valid);
+  if (o.left.empty() && o.stereo_video.empty())
+    progress(kName, "the paper's trajectory: " + std::to_string(frames) + " frames at " +
+                        std::to_string(fps) + " fps, " + std::to_string(traj.speed) + " mm/s");
+  const bool recorded = !o.left.empty() || !o.stereo_video.empty();
+  Track tr;
+  if (recorded) {
+    // Recorded frames: the commanded motion (robot CSV) is the reference, compared as displacement
+    // from the first frame since the robot's and the rig's origins differ.
+    tr = follow_recorded(kName, o, rig, rectifier);
+    tr.truth.setConstant(kNaN);
+    if (!o.robot_csv.empty()) {
+      const Eigen::MatrixX3d cmd = read_robot_csv(o.robot_csv);
+      if (cmd.rows() < tr.tracked.rows())
+        throw std::invalid_argument(o.robot_csv + ": fewer rows than frames");
+      for (Eigen::Index i = 0; i < tr.tracked.rows(); ++i)
+        tr.truth.row(i) = tr.tracked.row(0) + cmd.row(i) - cmd.row(0);
+    }
+  } else {
+    tr = follow(
+        kName, rig, rectifier, o, texture,
+        [&](double t) {
+          vision::HeartState s;
+          s.t = traj.position(t);
+          return s;
+        },
+        frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); },
+        [](double, const Eigen::Vector3d&) {});
+  }
+  const int frame_count = static_cast<int>(tr.time.size());
+  const int valid = static_cast<int>(std::count(tr.valid.begin(), tr.valid.end(), 1));
+  const double err = tr.truth.allFinite() ? tracking_rms(tr) : kNaN;
   Result r;
   r.metrics["trajectory.rms_mm"] = err;
-  r.metrics["trajectory.valid_fraction"] = valid / static_cast<double>(frames);
+  r.metrics["trajectory.valid_fraction"] = valid / static_cast<double>(frame_count);
   write_track_csv(dir / "trajectory.csv", tr);
   r.files.push_back(dir / "trajectory.csv");
   r.files.push_back(write_track_pvd(dir, "trajectory", tr));
@@ -229,12 +325,12 @@ Result trajectory(const Options& o) {
   md << "## Experiment 5.2: tracking a point in 3-D\n\n"
      << "The textured foam heart patch moves on x = 10 cos t, y = 10 sin t, z = 10 (cos t + sin t) mm at "
      << traj.speed << " mm/s; the SSD tracker (20 x 20 template, scanline search) follows the vessel at the "
-     << "patch centre over " << frames << " frames.\n\n- 3-D tracking RMS error: " << err << " mm (" << valid
-     << "/" << frames << " frames valid)\n";
-  if (o.charts) {
-    Eigen::MatrixX3d commanded = tr.truth;
+     << "patch centre over " << frame_count << " frames" << (recorded ? " (recorded frames)" : "")
+     << ".\n\n- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frame_count
+     << " frames valid)\n";
+  if (o.charts && tr.truth.allFinite()) {
     const auto files =
-        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, commanded, tr.valid);
+        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, tr.truth, tr.valid);
     for (const auto& f : files) {
       md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
       r.files.push_back(f);
@@ -251,10 +347,11 @@ Result beating(const Options& o) {
   const HeartSetup h(o, kName);
   const auto& [scene, shape, rig, rectifier_ptr, texture, dir] = h;
   const vision::Rectifier& rectifier = *rectifier_ptr;
-  const double fps = scene.rates.camera;
+  const bool recorded = !o.left.empty() || !o.stereo_video.empty();
+  const double fps = recorded ? o.fps : scene.rates.camera;
   const double seconds = o.quick ? 8.0 : 20.0;
-  const int frames = static_cast<int>(seconds * fps);
-  const double warmup = o.quick ? 4.0 : 10.0;
+  int frames = static_cast<int>(seconds * fps);
+  double warmup = o.quick ? 4.0 : 10.0;
   const double occlude_from = o.quick ? 6.0 : 14.0, occlude_to = occlude_from + 0.5;
 
   std::function<vision::HeartState(double)> state_at;
@@ -279,13 +376,19 @@ Result beating(const Options& o) {
 
   // The live predictor, fed with every valid track, re-seeds the tracker after the occlusion.
   vision::MotionPredictor live;
-  const Track tr = follow(
-      kName, rig, rectifier, o, texture, state_at, frames, fps, occlude_from, occlude_to,
-      [&](double t) { return live.predict(t); },
-      [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
+  const Track tr = recorded ? follow_recorded(kName, o, rig, rectifier)
+                            : follow(
+                                  kName, rig, rectifier, o, texture, state_at, frames, fps, occlude_from,
+                                  occlude_to, [&](double t) { return live.predict(t); },
+                                  [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
+  if (recorded) {  // no truth: tracking error is unknown; prediction is scored against the tracks
+    frames = static_cast<int>(tr.time.size());
+    warmup = std::min(warmup, 0.5 * tr.time.back());
+    motion_text = "recorded frames (" + std::to_string(frames) + ")";
+  }
 
-  int valid = 0;
-  const double err = tracking_rms(tr, &valid);
+  const int valid = static_cast<int>(std::count(tr.valid.begin(), tr.valid.end(), 1));
+  const double err = recorded ? kNaN : tracking_rms(tr);
   // Stabilised frame: the robot follows the prediction made from tracks one camera frame old.
   std::vector<bool> seen(tr.valid.begin(), tr.valid.end());
   const vision::StabilisationReport st =

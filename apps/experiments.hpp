@@ -22,6 +22,9 @@ struct Options {
   std::string motion = "synthetic";  // beating: synthetic | uestc-invivo | uestc-phantom | FILE.csv
   // Recorded frames in place of the twin (see README, "Real data").
   std::string left, right, rig, sensor_csv, robot_csv;
+  std::string stereo_video;  // side-by-side stereo video (left half | right half) in place of --left/--right
+  std::string seed_px;       // trajectory/beating on recorded frames: "U,V", a pixel of the first left image
+  double fps = 30;           // frame rate of recorded frames (s between frames for prediction)
 };
 
 struct Result {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
 #include "tests/support/run_command.hpp"
 
@@ -43,6 +44,29 @@ TEST(MainJob, BadSceneIsRejected) {
   const auto r = run_beatsim("experiment indentation --scene heart_patch --no-charts -o /tmp/beatsim-bad");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, ::testing::HasSubstr("membrane"));
+}
+
+// Recorded frames in place of the twin: the SurgT endoscope's side-by-side video (SOURCES.md 3).
+TEST(MainJob, TrajectoryRunsOnRecordedStereoVideo) {
+  BEATSIM_REQUIRE_DATA("surgt_endoscope_stereo_sample");
+  const auto data = data_dir() / "surgt_endoscope_stereo_sample";
+  const auto dir = scratch_dir("recorded_trajectory");
+  ASSERT_EQ(run_beatsim("rig import '" + (data / "calibration.yaml").string() + "' --size 1280x1024 -o '" +
+                        (dir / "rig.yaml").string() + "'")
+                .exit_code,
+            0);
+  const std::string common = " --stereo-video '" + (data / "video.mp4").string() + "' --rig '" +
+                             (dir / "rig.yaml").string() + "' --fps 25 --no-charts -o '" + dir.string() + "'";
+  const auto r = run_beatsim("experiment trajectory --seed-px 640,512" + common);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, ::testing::HasSubstr("trajectory.valid_fraction = 1"));
+  std::istringstream csv(slurp(dir / "trajectory" / "trajectory.csv"));
+  int rows = -1;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 10);  // the sample holds 10 frames
+  const auto bad = run_beatsim("experiment trajectory --seed-px 640" + common);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, ::testing::HasSubstr("--seed-px"));
 }
 
 }  // namespace
