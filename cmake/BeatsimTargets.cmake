@@ -10,8 +10,10 @@ function(beatsim_flags target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(BEATSIM_SANITIZE)
+    # GCC 12's flow analysis reports false maybe-uninitialized warnings in library templates
+    # (OpenMesh, std::regex) once ASan instruments them; they stay warnings there, not errors.
     target_compile_options(${target} PUBLIC -fsanitize=address,undefined -fno-omit-frame-pointer
-                                            -fno-sanitize-recover=undefined)
+                                            -fno-sanitize-recover=undefined -Wno-error=maybe-uninitialized)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -18,7 +18,9 @@
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
 
-// Counts heap allocations made by threads that set t_counting.
+// Counts heap allocations made by threads that set t_counting. The replaced operators pair
+// malloc with free; GCC 12 cannot see that through inlining and warns of a mismatch.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 namespace {
 thread_local bool t_counting = false;
 std::atomic<std::uint64_t> g_allocations{0};
