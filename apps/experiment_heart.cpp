@@ -139,6 +139,37 @@ std::filesystem::path write_track_pvd(const std::filesystem::path& dir, const st
   return pvd.file();
 }
 
+// Reads the x, y, z columns (1-3) of a CSV "frame,<x>,<y>,<z>[,...]" whose header is `header`
+// (or, with `prefix`, starts with it), naming the file and line of anything malformed.
+std::vector<Eigen::Vector3d> read_xyz_csv(const std::filesystem::path& file, const std::string& header,
+                                          bool prefix) {
+  std::ifstream in(file);
+  if (!in) throw std::invalid_argument(file.string() + ": cannot read");
+  std::string line;
+  std::getline(in, line);
+  if (prefix ? line.rfind(header, 0) != 0 : line != header)
+    throw std::invalid_argument(file.string() + ": expected a header " + (prefix ? "starting '" : "'") +
+                                header + "', got '" + line + "'");
+  std::vector<Eigen::Vector3d> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::stringstream ss(line);
+    std::string cell;
+    double v[4];
+    for (double& x : v) {
+      if (!std::getline(ss, cell, ','))
+        throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + " is short");
+      try {
+        x = std::stod(cell);
+      } catch (const std::logic_error&) {
+        throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + ": '" + cell +
+                                    "' is not a number");
+      }
+    }
+    rows.emplace_back(v[1], v[2], v[3]);
+  }
+  return rows;
+}
+
 // Real recorded heart-surface motion (SOURCES.md 9): the POI column of the UESTC CSVs, mean
 // removed, at an assumed 25 fps (the data do not state their rate).
 std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which) {
@@ -150,24 +181,9 @@ std::function<Eigen::Vector3d(double)> recorded_motion(const std::string& which)
     file = data / "heart_motion_3d_trajectories_uestc" /
            (which == "uestc-invivo" ? "measuresInvivo.csv" : "measuresPhantom.csv");
   }
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument("--motion " + which + ": cannot read " + file.string());
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("frame,poi_x,poi_y,poi_z", 0) != 0)
-    throw std::invalid_argument(file.string() + ": expected a header starting 'frame,poi_x,poi_y,poi_z'");
-  std::vector<Eigen::Vector3d> p;
-  for (int n = 2; std::getline(in, line); ++n) {
-    std::stringstream ss(line);
-    std::string cell;
-    double v[4];
-    for (double& x : v) {
-      if (!std::getline(ss, cell, ','))
-        throw std::invalid_argument(file.string() + ": line " + std::to_string(n) + " is short");
-      x = std::stod(cell);
-    }
-    p.emplace_back(v[1], v[2], v[3]);
-  }
+  if (!std::filesystem::exists(file))
+    throw std::invalid_argument("--motion " + which + ": cannot read " + file.string());
+  std::vector<Eigen::Vector3d> p = read_xyz_csv(file, "frame,poi_x,poi_y,poi_z", true);
   if (p.size() < 50) throw std::invalid_argument(file.string() + ": fewer than 50 samples");
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& q : p) mean += q;
@@ -225,29 +241,7 @@ Track follow_recorded(const std::string& name, const Options& o, const vision::S
 
 // Reads a robot CSV "frame,x_mm,y_mm,z_mm" (commanded positions, frames 0, 1, ...).
 Eigen::MatrixX3d read_robot_csv(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::invalid_argument(file + ": cannot read");
-  std::string line;
-  std::getline(in, line);
-  if (line != "frame,x_mm,y_mm,z_mm")
-    throw std::invalid_argument(file + ": expected the header 'frame,x_mm,y_mm,z_mm', got '" + line + "'");
-  std::vector<Eigen::Vector3d> rows;
-  for (int n = 2; std::getline(in, line); ++n) {
-    std::stringstream ss(line);
-    std::string cell;
-    double v[4];
-    for (double& x : v) {
-      if (!std::getline(ss, cell, ','))
-        throw std::invalid_argument(file + ": line " + std::to_string(n) + " is short");
-      try {
-        x = std::stod(cell);
-      } catch (const std::logic_error&) {
-        throw std::invalid_argument(file + ": line " + std::to_string(n) + ": '" + cell +
-                                    "' is not a number");
-      }
-    }
-    rows.emplace_back(v[1], v[2], v[3]);
-  }
+  const std::vector<Eigen::Vector3d> rows = read_xyz_csv(file, "frame,x_mm,y_mm,z_mm", false);
   Eigen::MatrixX3d m(static_cast<Eigen::Index>(rows.size()), 3);
   for (size_t i = 0; i < rows.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = rows[i].transpose();
   return m;
