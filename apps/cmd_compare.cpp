@@ -4,6 +4,9 @@
 #include "apps/command.hpp"
 #include "fem/compare.hpp"
 #include "mesh/scene.hpp"
+#ifdef BEATSIM_WITH_VTK
+#include "render/compare_charts.hpp"
+#endif
 
 namespace beatsim::app {
 namespace {
@@ -14,6 +17,7 @@ struct CompareArgs {
   std::string load_radii = "0:10:20", thicknesses = "1.6:0.8:2.4", tip_radii = "1.5:1.5:3",
               deflection = "0:0.5:5";
   bool quick = false;
+  bool charts = true;
 };
 
 void run(const CompareArgs& args) {
@@ -34,6 +38,12 @@ void run(const CompareArgs& args) {
   });
   std::cerr << "compare: wrote " << args.output
             << "/{force_deflection,stiffness,profiles,convergence}.csv, summary.md\n";
+#ifdef BEATSIM_WITH_VTK
+  if (args.charts)  // the plots of the tables (render/compare_charts.hpp)
+    std::cerr << "compare: wrote "
+              << render::write_compare_charts(args.output, render::read_compare_tables(args.output)).size()
+              << " charts (force_deflection_p*.png, convergence.png)\n";
+#endif
 }
 
 const Command command(41, [](CLI::App& root) {
@@ -45,7 +55,8 @@ const Command command(41, [](CLI::App& root) {
       "4.1.\n"
       "Writes DIR/force_deflection.csv (load_radius_mm,thickness_mm,tip_radius_mm,deflection_mm,\n"
       "force_fem_N,force_fem_rigid_tip_N,force_roark_N), stiffness.csv, profiles.csv, convergence.csv\n"
-      "(element order x refinement) and summary.md. Lists are START:STEP:STOP or one number (mm).\n"
+      "(element order x refinement), summary.md and PNG charts (force vs deflection per p; "
+      "convergence).\nLists are START:STEP:STOP or one number (mm).\n"
       "Each configuration meshes and factorises twice (seconds to minutes); progress on stderr.\n"
       "Example: beatsim compare --scene membrane -o study --load-radii 0:10:20 --set mesh.refine=1");
   add_scene_options(*cmd, args->scene);
@@ -56,6 +67,7 @@ const Command command(41, [](CLI::App& root) {
   cmd->add_option("--deflection", args->deflection, "Deflections of the sweep (mm)")->capture_default_str();
   cmd->add_flag("--quick", args->quick,
                 "Short run: the scene's thickness and tip radius only, convergence at one level");
+  cmd->add_flag("!--no-charts", args->charts, "Skip the PNG charts (they need an X server, e.g. xvfb-run)");
   cmd->callback([args] { run(*args); });
 });
 

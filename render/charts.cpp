@@ -8,7 +8,6 @@
 #include <vtkContextView.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
 #include <vtkPlotPoints.h>
@@ -16,13 +15,14 @@
 #include <vtkRenderer.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
 #include <stdexcept>
+
+#include "render/detail/png_capture.hpp"
 
 namespace beatsim::render {
 namespace fs = std::filesystem;
@@ -78,29 +78,20 @@ struct ChartCanvas {
   }
   void add(const Series& s, int index) {
     const auto c = s.colour == std::array<unsigned char, 3>{0, 0, 0} ? series_colour(index) : s.colour;
-    vtkPlot* plot = chart->AddPlot(s.style == SeriesStyle::line ? vtkChart::LINE : vtkChart::POINTS);
+    vtkPlot* plot = chart->AddPlot(s.style == SeriesStyle::points ? vtkChart::POINTS : vtkChart::LINE);
     plot->SetInputData(make_table("x", s.x, s.name, s.y), 0, 1);
     plot->SetLabel(s.name);
     plot->SetColor(c[0], c[1], c[2], 255);
-    plot->SetWidth(s.style == SeriesStyle::line ? 2.5f : 1.0f);
-    if (auto* pts = vtkPlotPoints::SafeDownCast(plot); pts && s.style == SeriesStyle::points) {
+    plot->SetWidth(s.style == SeriesStyle::points ? 1.0f : 2.5f);
+    // vtkPlotLine is a vtkPlotPoints whose markers are off by default.
+    if (auto* pts = vtkPlotPoints::SafeDownCast(plot); pts && s.style != SeriesStyle::line) {
       pts->SetMarkerStyle(vtkPlotPoints::CIRCLE);
       pts->SetMarkerSize(8);
     }
   }
   void save(const fs::path& png) {
-    if (png.has_parent_path()) fs::create_directories(png.parent_path());
     view->GetRenderWindow()->Render();
-    vtkNew<vtkWindowToImageFilter> grab;
-    grab->SetInput(view->GetRenderWindow());
-    grab->ReadFrontBufferOff();
-    grab->Update();
-    vtkNew<vtkPNGWriter> writer;
-    writer->SetFileName(png.c_str());
-    writer->SetInputConnection(grab->GetOutputPort());
-    writer->Write();
-    if (writer->GetErrorCode() != 0 || !fs::exists(png))
-      throw std::runtime_error(png.string() + ": could not write the PNG");
+    detail::write_window_png(view->GetRenderWindow(), png);
   }
 };
 
@@ -188,28 +179,31 @@ void write_force_deflection_chart(const fs::path& png, const ForceDeflection& d,
 
 std::vector<fs::path> write_trajectory_charts(const fs::path& stem, const std::vector<double>& t,
                                               const Eigen::MatrixX3d& tracked,
-                                              const Eigen::MatrixX3d& commanded,
-                                              const std::vector<std::uint8_t>& valid) {
+                                              const Eigen::MatrixX3d& reference,
+                                              const std::vector<std::uint8_t>& valid,
+                                              const std::string& reference_name) {
   const auto k = static_cast<Eigen::Index>(t.size());
-  if (tracked.rows() != k || commanded.rows() != k || (!valid.empty() && valid.size() != t.size()))
+  if (reference_name.empty())
+    throw std::invalid_argument(stem.string() + ": the reference series needs a name");
+  if (tracked.rows() != k || reference.rows() != k || (!valid.empty() && valid.size() != t.size()))
     throw std::invalid_argument(stem.string() + ": trajectory of " + std::to_string(k) + " times has " +
                                 std::to_string(tracked.rows()) + " tracked, " +
-                                std::to_string(commanded.rows()) + " commanded rows and " +
+                                std::to_string(reference.rows()) + " reference rows and " +
                                 std::to_string(valid.size()) + " validity flags");
   std::vector<fs::path> out;
   const char* axes = "xyz";
   for (int a = 0; a < 3; ++a) {
-    Series cmd{"commanded", t, {}, SeriesStyle::line, {}};
+    Series ref{reference_name, t, {}, SeriesStyle::line, {}};
     Series trk{"tracked", {}, {}, SeriesStyle::points, {}};
     for (Eigen::Index i = 0; i < k; ++i) {
-      cmd.y.push_back(commanded(i, a));
+      ref.y.push_back(reference(i, a));
       if (valid.empty() || valid[static_cast<size_t>(i)]) {
         trk.x.push_back(t[static_cast<size_t>(i)]);
         trk.y.push_back(tracked(i, a));
       }
     }
     const fs::path png = stem.string() + "_" + axes[a] + ".png";
-    std::vector<Series> s{cmd};
+    std::vector<Series> s{ref};
     if (!trk.x.empty()) s.push_back(trk);
     write_xy_chart(
         png, {std::string("Trajectory, ") + axes[a] + " axis", "time (s)", std::string(1, axes[a]) + " (mm)"},

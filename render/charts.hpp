@@ -14,7 +14,7 @@
 
 namespace beatsim::render {
 
-enum class SeriesStyle { line, points };
+enum class SeriesStyle { line, points, line_points };  // line_points: a line with a marker per value
 
 struct Series {
   std::string name;  // legend entry
@@ -62,14 +62,16 @@ struct ForceDeflection {
 void write_force_deflection_chart(const std::filesystem::path& png, const ForceDeflection& data,
                                   const std::string& title = "Force versus deflection");
 
-// Tracked versus commanded trajectory, one PNG per axis: <stem>_x.png, _y.png, _z.png.
-// time_s: #k; tracked, commanded: #k by 3 (mm); tracked rows with valid[i] == 0 are left out.
-// Returns the three files.
+// Tracked versus reference trajectory, one PNG per axis: <stem>_x.png, _y.png, _z.png.
+// time_s: #k; tracked, reference: #k by 3 (mm); tracked rows with valid[i] == 0 are left out.
+// reference_name is the reference line's legend entry: what it is ("commanded" robot path,
+// "true surface" of a twin, "recorded robot" ...). Returns the three files.
 std::vector<std::filesystem::path> write_trajectory_charts(const std::filesystem::path& stem,
                                                            const std::vector<double>& time_s,
                                                            const Eigen::MatrixX3d& tracked,
-                                                           const Eigen::MatrixX3d& commanded,
-                                                           const std::vector<std::uint8_t>& valid = {});
+                                                           const Eigen::MatrixX3d& reference,
+                                                           const std::vector<std::uint8_t>& valid = {},
+                                                           const std::string& reference_name = "commanded");
 
 // Histogram of haptic servo periods (ms); the title carries mean, p99 and max.
 void write_haptic_timing_histogram(const std::filesystem::path& png, const std::vector<double>& period_ms);

@@ -13,7 +13,6 @@
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
-#include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -26,13 +25,13 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
+#include "render/detail/png_capture.hpp"
 #include "render/detail/vtk_convert.hpp"
 
 namespace beatsim::render {
@@ -408,18 +407,7 @@ void Viewer::render() {
 
 void Viewer::screenshot(const fs::path& png) {
   if (!impl_->rendered) render();
-  if (png.has_parent_path()) fs::create_directories(png.parent_path());
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(impl_->window);
-  grab->ReadFrontBufferOff();
-  grab->ShouldRerenderOff();
-  grab->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(png.c_str());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  if (writer->GetErrorCode() != 0 || !fs::exists(png))
-    throw std::runtime_error(png.string() + ": could not write the PNG");
+  detail::write_window_png(impl_->window, png);
 }
 
 fs::path Viewer::save_frame(const fs::path& dir, int index) {

@@ -102,6 +102,20 @@ TEST(Charts, ConcreteChartsWriteTheirFiles) {
   ASSERT_EQ(files.size(), 3u);
   for (const auto& f : files) EXPECT_GT(count_near(read_png(f), rgb(series_colour(0)), 60), 200) << f;
 
+  // The reference series carries the caller's name: only the legend differs between the two.
+  const auto truth = write_trajectory_charts(dir / "truth", t, trk, cmd, valid, "true surface");
+  const auto a = read_png(files[0]), b = read_png(truth[0]);
+  int differ = 0, differ_outside_legend = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x)
+      if (test::distance(a.at(x, y), b.at(x, y)) > 0) {
+        ++differ;
+        differ_outside_legend += x < a.width / 2 || y < a.height / 2;  // legend: top right
+      }
+  EXPECT_GT(differ, 20);
+  EXPECT_EQ(differ_outside_legend, 0);
+  EXPECT_THROW(write_trajectory_charts(dir / "unnamed", t, trk, cmd, valid, ""), std::invalid_argument);
+
   write_force_time_chart(dir / "force.png",
                          {{"session", t, std::vector<double>(100, 1.0), SeriesStyle::line, {}}}, 2.0);
   EXPECT_GT(count_near(read_png(dir / "force.png"), {64, 64, 64}, 30), 100);  // the limit line

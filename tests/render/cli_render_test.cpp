@@ -118,6 +118,25 @@ TEST(RenderCli, RecordReplayReportRoundTrip) {
   EXPECT_GT(peak, 1.0);
 }
 
+TEST(RenderCli, CompareWritesItsCharts) {
+  const fs::path dir = test::scratch_dir("cli_compare_charts");
+  const auto r = run_beatsim(
+      "compare --scene membrane --quick --load-radii 0:10:10 --deflection 0:1:4 "
+      "--set mesh.edge_length=6 -o '" +
+      dir.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"force_deflection_p0_t1.6_r1.5.png", "force_deflection_p10_t1.6_r1.5.png"}) {
+    ASSERT_TRUE(fs::exists(dir / name)) << name;
+    const auto img = test::read_png(dir / name);
+    // FEM pressure, FEM rigid tip and Roark each draw a line (Tableau blue, red, green).
+    EXPECT_GT(test::count_near(img, {31, 119, 180}, 60), 200) << name;
+    EXPECT_GT(test::count_near(img, {214, 39, 40}, 60), 200) << name;
+    EXPECT_GT(test::count_near(img, {44, 160, 44}, 60), 200) << name;
+  }
+  ASSERT_TRUE(fs::exists(dir / "convergence.png"));
+  EXPECT_GT(test::count_near(test::read_png(dir / "convergence.png"), {31, 119, 180}, 60), 30);
+}
+
 TEST(RenderCli, BadInputExitsTwoWithAMessage) {
   auto r = run_beatsim("view --offscreen --colour-by von-mises --screenshot /tmp/x.png");
   EXPECT_EQ(r.exit_code, 2);
