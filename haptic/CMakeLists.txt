@@ -2,5 +2,5 @@
 beatsim_module(haptic
   SOURCES scripted_device.cpp simulated_phantom.cpp surface.cpp collision.cpp collision_paper.cpp
           contact_model.cpp force_renderer.cpp safety.cpp pipeline.cpp servo_loop.cpp
-          synthetic_membrane.cpp session.cpp
+          synthetic_membrane.cpp session.cpp session_runner.cpp input_device.cpp
   PUBLIC_DEPS beatsim::fem Eigen3::Eigen Threads::Threads)

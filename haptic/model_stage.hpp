@@ -1,12 +1,13 @@
 // haptic/model_stage.hpp
-// The model side of a session (the FEM stage): fills a contact model for a tracked frame at time t
-// with the latest haptic contact. Runs in the model thread at the FEM rate; may allocate.
+// The model side of a session (the FEM stage): fills a contact model for a tracked frame with the
+// latest haptic contact. Runs in the model thread at the FEM rate; may allocate.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
 #include "haptic/contact_model.hpp"
+#include "haptic/frame_source.hpp"
 #include "haptic/pipeline.hpp"
 
 namespace beatsim::haptic {
@@ -14,8 +15,15 @@ namespace beatsim::haptic {
 class ModelStage {
  public:
   virtual ~ModelStage() = default;
+  // A refresh at time t with the boundary given by the stage's own scripted motion.
   virtual void refresh(double t, const ContactFeedback& contact, std::uint64_t sequence,
                        ContactModel& out) = 0;
+  // A refresh for a tracked frame (only called for valid frames). Stages driven by vision use the
+  // frame's points as boundary conditions; the default uses the time stamp only.
+  virtual void update(const TrackedFrame& frame, const ContactFeedback& contact, std::uint64_t sequence,
+                      ContactModel& out) {
+    refresh(frame.time, contact, sequence, out);
+  }
   virtual std::string name() const = 0;
 };
 

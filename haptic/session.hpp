@@ -4,9 +4,9 @@
 // contact into a contact model, the servo loop renders it at 1 kHz, and a logger thread drains the
 // per-tick ring to CSV. Values pass only through LatestValue slots and the SPSC ring.
 //
-// Until the vision and twin branches land, the vision stage is a stand-in: it stamps frames at
-// the camera rate (optionally flagged invalid over a drop-out window) and the model stage drives
-// its boundary by a scripted motion evaluated at the frame's time stamp.
+// The vision stage is a FrameSource (haptic/frame_source.hpp): a real tracker wired in apps/, or
+// the stamped stand-in when the model stage moves its boundary by a scripted motion. The threads
+// themselves live in SessionRunner (haptic/session_runner.hpp); run_session is start + wait.
 #pragma once
 
 #include <cstdint>
@@ -16,6 +16,7 @@
 
 #include "haptic/contact_model.hpp"
 #include "haptic/device.hpp"
+#include "haptic/frame_source.hpp"
 #include "haptic/model_stage.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
@@ -32,6 +33,7 @@ struct SessionConfig {
   std::filesystem::path log;  // per-tick CSV; empty: none
   double dropout_start = -1;  // s; frames in [start, start + length) are flagged invalid
   double dropout_length = 0;  // s
+  bool pin_cpus = true;       // servo thread on the last CPU, the other threads on the rest (>= 2 CPUs)
 };
 
 struct SessionSummary {
@@ -42,15 +44,24 @@ struct SessionSummary {
   double solve_ms_mean = 0, solve_ms_max = 0;
   std::uint64_t contact_ticks = 0;
   std::string device, model, vision;
-  bool worker_fifo = false;    // vision and model threads got SCHED_FIFO (below the servo loop)
-  bool memory_locked = false;  // mlockall succeeded
+  bool worker_fifo = false;          // vision and model threads got SCHED_FIFO (below the servo loop)
+  bool memory_locked = false;        // mlockall succeeded
+  std::uint64_t frames_skipped = 0;  // camera frames not tracked because tracking ran late
+  double track_ms_mean = 0, track_ms_max = 0;
+  // Where the servo thread ran and what stalled it (the reasons for late and missed ticks).
+  std::string servo_cpu;          // "CPU 1 (pinned; vision/FEM/logger on 0)" or why not pinned
+  bool timer_slack_1ns = false;   // prctl(PR_SET_TIMERSLACK, 1) succeeded
+  double servo_runqueue_ms = -1;  // time the servo thread waited runnable for a CPU (schedstat)
+  double steal_fraction = -1;     // hypervisor steal over the session, of all CPU time (/proc/stat)
+  std::uint64_t servo_involuntary_switches = 0;  // preemptions of the servo thread
+  std::string missed_reason;                     // filled from the figures above
 };
 
-// Runs a session; progress (once a second) goes to `progress` when not null. Throws
-// std::invalid_argument for bad rates or durations, std::runtime_error when the log cannot be
-// written.
+// Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to
+// `progress` when not null. Throws std::invalid_argument for bad rates or durations, std::runtime_error when
+// the log cannot be written.
 SessionSummary run_session(Device& device, ModelStage& model, const SessionConfig& config,
-                           std::ostream* progress);
+                           std::ostream* progress, FrameSource* frames = nullptr);
 
 // The summary as JSON (ticks_total, ticks_late, ticks_missed, compute_us_p50, compute_us_p999,
 // force_max_N and the rest).

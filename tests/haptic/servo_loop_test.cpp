@@ -4,17 +4,21 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <limits>
 #include <new>
 #include <numbers>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "fem/roark.hpp"
 #include "haptic/force_renderer.hpp"
+#include "haptic/input_device.hpp"
 #include "haptic/latest_value.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/servo_loop.hpp"
+#include "haptic/session_runner.hpp"
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
 
@@ -290,6 +294,157 @@ TEST(ServoLoop, WatchdogZeroesTheForceWhenUpdatesStop) {
       EXPECT_EQ(v, 0) << "t = " << t;
     }
   EXPECT_EQ(loop.stats().watchdog_trips, 1u);
+}
+
+TEST(InputDevice, PoseWrittenFromAnotherThreadIsSeenByTheLoopWithoutAllocating) {
+  SyntheticMembrane m = membrane();
+  ContactModel initial;
+  m.refresh(0, ContactFeedback{}, 1, initial);
+  ASSERT_TRUE(prepare_contact_model(initial));
+  LatestValue<ContactModel> models(initial);
+  models.publish(initial);
+  InputDevice dev(1e-3);
+  dev.set_pose({2, 1, 5});
+  HapticPipeline p(dev.limits(), {}, 1e-3);
+  ServoConfig sc;
+  sc.log_capacity = 2048;
+  sc.epoch = monotonic_seconds();
+  ServoLoop loop(dev, p, models, sc);
+  std::atomic<bool> stop{false};
+  std::atomic<int> writes{0};
+  // The viewer's UI thread: the stylus goes 2 mm into the membrane at 100 Hz, with a marker x.
+  std::thread writer([&] {
+    for (int k = 0; !stop; ++k) {
+      const double z = k < 20 ? 5 - 0.35 * k : -2;
+      dev.set_pose({2 + 1e-3 * (k % 7), 1, z}, k % 2);
+      dev.set_pose({0, 0, std::numeric_limits<double>::quiet_NaN()});  // ignored
+      ++writes;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  });
+  dev.open();
+  g_allocations = 0;
+  t_counting = true;
+  loop.run(0.8);
+  t_counting = false;
+  stop = true;
+  writer.join();
+  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_GT(writes.load(), 40);
+  std::set<long> markers;
+  bool pressed = false, contact = false;
+  loop.log().drain([&](const HapticSample& x) {
+    ASSERT_TRUE(x.stylus.allFinite());
+    markers.insert(std::lround((x.stylus.x() - 2) * 1e3));
+    pressed |= x.stylus.z() < -1.9;
+    contact |= x.contact;
+  });
+  EXPECT_GE(markers.size(), 5u);  // many distinct poses reached the loop
+  EXPECT_TRUE(pressed);
+  EXPECT_TRUE(contact);
+  // The last commanded force is readable from the viewer side: it pushes the stylus out (+z)
+  // during the run; close() then sends zero.
+  const InputDevice::ForceReading before_close = dev.commanded_force();
+  EXPECT_EQ(before_close.count, loop.ticks() + 1);  // every tick and the loop's final zero
+  dev.close();
+  EXPECT_EQ(dev.commanded_force().force.norm(), 0.0);
+}
+
+TEST(InputDevice, ClampsToTheWorkspace) {
+  DeviceLimits lim = phantom_premium_15a_limits();
+  InputDevice dev(1e-3, lim);
+  dev.open();
+  dev.set_pose(Eigen::Vector3d(1e4, 0, 0));
+  DeviceState st;
+  dev.read(st);
+  EXPECT_DOUBLE_EQ(st.position.x(), lim.workspace.max().x());
+  dev.write_force({0, 0, 1});
+  const InputDevice::ForceReading r = dev.commanded_force();
+  EXPECT_DOUBLE_EQ(r.force.z(), 1.0);
+  EXPECT_EQ(r.count, 1u);
+}
+
+TEST(SessionRunner, ShortBackgroundSessionServesSnapshotsAndStops) {
+  SyntheticMembrane m = membrane(beating_rim(39));
+  InputDevice dev(1e-3);
+  SessionConfig cfg;
+  cfg.duration = 0;  // until stop()
+  cfg.servo.log_capacity = 1 << 13;
+  SessionRunner runner(dev, m, cfg);
+  SessionSnapshot snap;
+  EXPECT_FALSE(runner.snapshot(snap));
+  runner.start();
+  EXPECT_TRUE(runner.running());
+  bool contact = false, force_up = false, surface_moved = false;
+  std::uint64_t first_seq = 0;
+  double last_fps = 0, last_fem = 0, last_haptic = 0;
+  const double t0 = monotonic_seconds();
+  for (int k = 0; monotonic_seconds() - t0 < 2.0; ++k) {  // the viewer at ~30 Hz
+    const double z = k < 20 ? 5 - 0.35 * k : -2;
+    dev.set_pose({2, 1, z});
+    ASSERT_TRUE(runner.snapshot(snap));
+    ASSERT_EQ(snap.surface.size(), m.rest_surface().positions.size());
+    ASSERT_EQ(snap.triangles.size(), m.rest_surface().triangles.size());
+    if (k == 0) first_seq = snap.model_sequence;
+    surface_moved |= snap.model_sequence > first_seq;
+    contact |= snap.contact;
+    force_up |= snap.contact && snap.force.z() > 0.05 && dev.commanded_force().force.z() > 0.05;
+    EXPECT_TRUE(snap.force.allFinite());
+    last_fps = snap.vision_fps;
+    last_fem = snap.fem_hz;
+    last_haptic = snap.haptic_hz;
+    std::this_thread::sleep_for(std::chrono::milliseconds(33));
+  }
+  EXPECT_TRUE(runner.running());
+  runner.stop();
+  const SessionSummary s = runner.wait();
+  EXPECT_FALSE(runner.running());
+  std::printf("runner: %llu ticks, vision %.1f fps, FEM %.1f Hz, haptic %.1f Hz, %s, %s\n",
+              static_cast<unsigned long long>(s.timing.ticks_total), last_fps, last_fem, last_haptic,
+              s.servo_cpu.c_str(), s.missed_reason.c_str());
+  EXPECT_TRUE(surface_moved);
+  EXPECT_TRUE(contact);
+  EXPECT_TRUE(force_up);
+  EXPECT_NEAR(snap.stylus.z(), -2, 0.05);  // the pose written by this (viewer) thread
+  // Robust rate checks only (a loaded 2-core machine): each stage ran near its rate.
+  EXPECT_GT(last_haptic, 500);
+  EXPECT_GT(last_fps, 15);
+  EXPECT_LT(last_fps, 45);
+  EXPECT_GT(last_fem, 10);
+  EXPECT_GT(s.timing.ticks_total, 1000u);
+  EXPECT_LT(s.timing.ticks_total, 4000u);  // stop() ended the open-ended session
+  EXPECT_GE(s.frames, 40u);
+  EXPECT_EQ(s.timing.nonfinite, 0u);
+  EXPECT_FALSE(s.missed_reason.empty());
+}
+
+TEST(SessionRunner, AFailingFrameSourceEndsTheSessionAndIsReported) {
+  struct Failing final : FrameSource {
+    void track(std::uint64_t k, double t, TrackedFrame& f) override {
+      if (k >= 5) throw std::runtime_error("camera unplugged");
+      f.time = t;
+      f.valid = true;
+    }
+    std::string name() const override { return "failing"; }
+  } source;
+  SyntheticMembrane m = membrane();
+  InputDevice dev(1e-3);
+  SessionConfig cfg;
+  cfg.duration = 5;
+  SessionRunner runner(dev, m, cfg, &source);
+  runner.start();
+  const double t0 = monotonic_seconds();
+  EXPECT_THROW(
+      {
+        try {
+          runner.wait();
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "camera unplugged");
+          throw;
+        }
+      },
+      std::runtime_error);
+  EXPECT_LT(monotonic_seconds() - t0, 2.0);  // stopped at the failure, not after 5 s
 }
 
 }  // namespace
