@@ -1,25 +1,34 @@
-// beatsim view: the live VTK scene of a scene's surface, the stylus and the force.
-// Until branch fem is merged the deformation is a stand-in (render/dent_model.hpp: a Gaussian dent
-// under the stylus) and the force is the Roark oracle (fem/roark.hpp); the help says so.
+// beatsim view: a live training session on the FEM model, drawn by the VTK viewer. The session
+// (haptic::SessionRunner: vision, FEM and 1 kHz servo threads) runs in the background; the viewer
+// polls its snapshot at <= --fps and updates the surface in place. apps/ only wires: the FEM stage
+// is apps/fem_stage.hpp, the devices are haptic's, the scene is render's.
 #ifdef BEATSIM_WITH_VTK
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include "apps/command.hpp"
+#include "apps/fem_stage.hpp"
 #include "fem/roark.hpp"
+#include "haptic/collision_paper.hpp"
+#include "haptic/input_device.hpp"
+#include "haptic/scripted_device.hpp"
+#include "haptic/session_runner.hpp"
+#include "haptic/simulated_phantom.hpp"
+#include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
-#include "render/boundary_surface.hpp"
-#include "render/dent_model.hpp"
 #include "render/interactive_stylus.hpp"
-#include "render/preview_mesh.hpp"
 #include "render/session.hpp"
 #include "render/viewer.hpp"
-#include "render/vtk_io.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -27,65 +36,17 @@ namespace fs = std::filesystem;
 
 struct ViewArgs {
   SceneArgs scene;
-  std::string colour_by = "displacement";
+  std::string device;  // empty: interactive on screen, phantom-sim off screen
   bool offscreen = false;
-  std::string screenshot, frames, record, vtk;
+  std::string screenshot, frames, record, summary;
   double duration = 4.0;
   double fps = 30.0;
   double time = -1;
-  double depth = 4.5;
   double safe_limit = 1.5;
+  int contact_nodes = 6;
+  bool no_realtime = false;
   int width = 1024, height = 768;
-  std::vector<int> cells;
 };
-
-// The plate the Roark oracle sees: the membrane itself, or for the heart patch a clamped disc
-// of its half-width and thickness (a stand-in until the FEM is merged).
-fem::Plate plate_of(const mesh::Scene& s) {
-  if (s.kind == mesh::SceneKind::membrane)
-    return {s.material.E, s.material.nu, s.membrane.radius, s.membrane.thickness};
-  return {s.material.E, s.material.nu, std::min(s.heart.length, s.heart.width) / 2, s.heart.thickness};
-}
-
-// Force on the hand (N, +z out of the tissue) for a dent of the given depth at the contact point.
-Eigen::Vector3d stand_in_force(const render::Dent& d, const fem::Plate& plate) {
-  if (!d.contact_flag) return Eigen::Vector3d::Zero();
-  const double p = std::min(d.contact.head<2>().norm(), 0.95 * plate.radius);
-  return {0, 0, fem::roark_force_from_deflection(d.depth_mm, p, plate)};
-}
-
-// Rest positions of the tracked points: the membrane's fiducial dots, or the heart patch's
-// tracked grid (tracked_spacing) inside 90 % of its ellipse, on the dome.
-Eigen::MatrixX3d tracked_rest(const mesh::Scene& s) {
-  std::vector<Eigen::Vector3d> pts;
-  if (s.kind == mesh::SceneKind::membrane) {
-    for (const auto& d : s.membrane.dots) pts.emplace_back(d.x(), d.y(), 0.0);
-  } else {
-    const double A = s.heart.length / 2, B = s.heart.width / 2, h = s.heart.tracked_spacing;
-    for (double y = -std::floor(B / h) * h; y <= B; y += h)
-      for (double x = -std::floor(A / h) * h; x <= A; x += h) {
-        const double q = (x / A) * (x / A) + (y / B) * (y / B);
-        if (q < 0.81) pts.emplace_back(x, y, s.heart.dome_height * (1 - q));
-      }
-  }
-  Eigen::MatrixX3d m(static_cast<Eigen::Index>(pts.size()), 3);
-  for (size_t i = 0; i < pts.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
-  return m;
-}
-
-// The dots moved by the dent; a dot within 4 mm (in plan) of the stylus is hidden from the
-// cameras by the instrument and marked lost (a stand-in for the tracker's validity).
-void move_dots(const render::DentModel& dent, const render::Dent& d, const Eigen::Vector3d& stylus,
-               const Eigen::MatrixX3d& rest, Eigen::MatrixX3d& dots, std::vector<std::uint8_t>& valid) {
-  dots = rest;
-  valid.assign(static_cast<size_t>(rest.rows()), 1);
-  for (Eigen::Index i = 0; i < rest.rows(); ++i) {
-    const Eigen::Vector3d x = rest.row(i).transpose();
-    dots(i, 2) -= dent.depth_at(x, d);
-    if ((x.head<2>() - stylus.head<2>()).norm() < 4 && stylus.z() > dots(i, 2))
-      valid[static_cast<size_t>(i)] = 0;
-  }
-}
 
 std::string timestamp() {
   const std::time_t now = std::time(nullptr);
@@ -94,35 +55,208 @@ std::string timestamp() {
   return buf;
 }
 
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size())))];
+}
+
+// The plate the Roark oracle (paper eq. 4.1) sees: the membrane, or for the heart patch a clamped
+// disc of its half-width and thickness.
+fem::Plate plate_of(const mesh::Scene& s) {
+  if (s.kind == mesh::SceneKind::membrane)
+    return {s.material.E, s.material.nu, s.membrane.radius, s.membrane.thickness};
+  return {s.material.E, s.material.nu, std::min(s.heart.length, s.heart.width) / 2, s.heart.thickness};
+}
+
+// Everything the viewer needs from one snapshot, in the viewer's plain values, plus what the
+// keys toggle. Allocates only when the first snapshot sizes it.
+struct Frame {
+  render::Surface rest;           // the FEM stage's top surface at rest (mesh node positions)
+  std::vector<int> dot_vertex;    // surface vertex of each tracked dot node
+  std::vector<int> paper_vertex;  // the paper's 47 nodes (31 dots + 16 rim) for its collision test
+  Eigen::MatrixX3d positions, dots;
+  Eigen::VectorXd magnitude;
+  std::vector<std::uint8_t> valid;
+  std::vector<Eigen::Vector3d> paper_nodes;
+  fem::Plate plate;
+  bool membrane = true;
+
+  Frame(const mesh::TetMesh& m, const haptic::SessionSnapshot& s, const mesh::Scene& scene)
+      : plate(plate_of(scene)), membrane(scene.kind == mesh::SceneKind::membrane) {
+    const auto n = static_cast<Eigen::Index>(s.surface.size());
+    rest.vertices.resize(n, 3);
+    rest.triangles.resize(static_cast<Eigen::Index>(s.triangles.size()), 3);
+    rest.mesh_nodes.assign(s.node_ids.begin(), s.node_ids.end());
+    std::vector<int> vertex_of(static_cast<std::size_t>(m.node_count()), -1);
+    for (Eigen::Index v = 0; v < n; ++v) {
+      const int node = s.node_ids[static_cast<std::size_t>(v)];
+      rest.vertices.row(v) = m.nodes.row(node);
+      vertex_of[static_cast<std::size_t>(node)] = static_cast<int>(v);
+    }
+    for (std::size_t f = 0; f < s.triangles.size(); ++f)
+      rest.triangles.row(static_cast<Eigen::Index>(f)) = s.triangles[f].transpose();
+    auto vertices_of = [&](const char* set) {
+      std::vector<int> out;
+      if (m.node_sets.count(set))
+        for (int node : m.node_sets.at(set))
+          if (vertex_of[static_cast<std::size_t>(node)] >= 0)
+            out.push_back(vertex_of[static_cast<std::size_t>(node)]);
+      return out;
+    };
+    dot_vertex = vertices_of(membrane ? "dots" : "tracked");
+    paper_vertex = dot_vertex;
+    if (membrane) {
+      std::vector<int> rim = vertices_of("rim");
+      paper_vertex.insert(paper_vertex.end(), rim.begin(), rim.end());
+    }
+    positions = rest.vertices;
+    magnitude = Eigen::VectorXd::Zero(n);
+    dots.resize(static_cast<Eigen::Index>(dot_vertex.size()), 3);
+    valid.assign(dot_vertex.size(), 1);
+    paper_nodes.resize(paper_vertex.size());
+  }
+
+  // Copies the snapshot in; returns the tool to draw. paper: the contact and proxy of the paper's
+  // 3-node test on the 47 nodes instead of the servo loop's god object; roark: the force of the
+  // oracle eq. 4.1 from the proxy depth instead of the FEM's.
+  render::ToolState update(const haptic::SessionSnapshot& s, bool paper, bool roark) {
+    for (Eigen::Index v = 0; v < positions.rows(); ++v) {
+      const Eigen::Vector3d& p = s.surface[static_cast<std::size_t>(v)];
+      positions.row(v) = p.transpose();
+      magnitude(v) = (p - rest.vertices.row(v).transpose()).norm();
+    }
+    for (std::size_t i = 0; i < dot_vertex.size(); ++i) {
+      const auto d = static_cast<Eigen::Index>(i);
+      dots.row(d) = positions.row(dot_vertex[i]);
+      // A dot under the instrument (within 4 mm in plan, stylus above it) is hidden from the
+      // cameras: marked lost, as the tracker would.
+      valid[i] =
+          !((dots.row(d).head<2>() - s.stylus.head<2>().transpose()).norm() < 4 && s.stylus.z() > dots(d, 2));
+    }
+    render::ToolState tool{true, s.stylus, s.proxy, s.force, s.contact};
+    if (paper) {
+      for (std::size_t i = 0; i < paper_vertex.size(); ++i)
+        paper_nodes[i] = positions.row(paper_vertex[i]).transpose();
+      const haptic::PaperContact c = haptic::paper_collision(paper_nodes, {}, s.stylus, 0.05);
+      tool.contact = c.contact;
+      tool.proxy = s.stylus;
+      if (c.contact) {
+        tool.proxy.setZero();
+        for (int k = 0; k < 3; ++k)
+          tool.proxy += c.weights[k] * paper_nodes[static_cast<std::size_t>(c.nodes[k])];
+      }
+    }
+    if (roark) {
+      const double p = std::min(s.proxy.head<2>().norm(), 0.95 * plate.radius);
+      tool.force_N = {0, 0,
+                      s.contact ? fem::roark_force_from_deflection(std::max(0.0, s.depth), p, plate) : 0.0};
+    }
+    return tool;
+  }
+};
+
+struct FrameTimer {
+  std::vector<double> wall_ms, cpu_ms;
+  double first_ms = std::nan("");  // the first frame compiles the shaders: reported apart
+  void add(double wall_s, double cpu_s) {
+    if (std::isnan(first_ms)) {
+      first_ms = 1e3 * wall_s;
+      return;
+    }
+    wall_ms.push_back(1e3 * wall_s);
+    cpu_ms.push_back(1e3 * cpu_s);
+  }
+};
+
 void run(const ViewArgs& a) {
   const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
-  if (a.colour_by == "von-mises")
-    throw std::invalid_argument(
-        "--colour-by von-mises: needs the FEM stress (branch fem), not merged yet; use displacement");
-  if (a.colour_by != "displacement")
-    throw std::invalid_argument("--colour-by '" + a.colour_by + "': expected displacement or von-mises");
-  if (!(a.fps > 0 && a.fps <= 1000)) throw std::invalid_argument("--fps must lie in (0, 1000]");
+  if (!(a.fps > 0 && a.fps <= 30))
+    throw std::invalid_argument("--fps must lie in (0, 30] (frames per second)");
   if (!(a.duration > 0 && a.duration <= 3600))
     throw std::invalid_argument("--duration must lie in (0, 3600] s");
   if (!(a.safe_limit > 0)) throw std::invalid_argument("--safe-limit must be > 0 N");
-  if (!(a.depth >= 0 && a.depth < 30)) throw std::invalid_argument("--depth must lie in [0, 30) mm");
-  if (!a.cells.empty() && (a.cells.size() != 3 || *std::min_element(a.cells.begin(), a.cells.end()) < 1))
-    throw std::invalid_argument("--cells: expected three counts NX NY NZ >= 1");
   if (!a.offscreen && (!a.screenshot.empty() || !a.frames.empty()))
     throw std::invalid_argument("--screenshot and --frames need --offscreen");
+  const std::string device_name = a.device.empty() ? (a.offscreen ? "phantom-sim" : "interactive") : a.device;
+  if (a.offscreen && device_name == "interactive")
+    throw std::invalid_argument("--device interactive needs a window (drop --offscreen)");
 
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
-  // The scene's TetGen mesh, or with --cells the structured preview mesh (render/preview_mesh.hpp).
-  const mesh::TetMesh m = a.cells.empty() ? mesh::make_mesh(scene)
-                                          : render::preview_mesh(scene, a.cells[0], a.cells[1], a.cells[2]);
-  const render::Surface surface = render::boundary_surface(m);
-  const render::DentModel dent(surface, render::DentModel::vertices_of(surface, m.node_sets.at("top")),
-                               membrane ? 8.0 : 10.0);
-  const fem::Plate plate = plate_of(scene);
-  const double top_z = dent.probe({0, 0, 1e3}).contact.z();
-  std::cerr << "view: " << scene.name << (a.cells.empty() ? ", mesh " : ", preview mesh ") << m.tet_count()
-            << " tets, surface " << surface.vertices.rows() << " vertices, " << surface.triangles.rows()
-            << " triangles\n";
+  mesh::TetMesh m = mesh::make_mesh(scene);
+  // The heart patch is held at its base the way the membrane is held at its rim: the same FEM
+  // stage, clamped at the "base" node set, the base moved by the scripted beat.
+  if (!membrane) m.node_sets["clamp"] = m.set("base");
+  const double beat_radius =
+      membrane ? scene.membrane.radius : std::min(scene.heart.length, scene.heart.width) / 2;
+  double top_z = -1e9;  // the top under the centre: where the scripted hands press
+  {
+    double best = 1e18;
+    for (int node : m.set("top")) {
+      const double r = m.nodes.row(node).head<2>().norm();
+      if (r < best) best = r, top_z = m.nodes(node, 2);
+    }
+  }
+  std::cerr << "view: " << scene.name << ", " << m.tet_count() << " tets, " << m.node_count()
+            << " nodes; meshing done, factorising the FEM model...\n";
+  FemMembraneStage stage(std::move(m), scene.material, haptic::beating_rim(beat_radius), a.contact_nodes);
+  const mesh::TetMesh& mesh = stage.model().mesh();
+
+  const double period = 1 / scene.rates.haptic;
+  std::unique_ptr<haptic::Device> device;
+  haptic::InputDevice* input = nullptr;
+  if (device_name == "interactive") {
+    auto d =
+        std::make_unique<haptic::InputDevice>(period, haptic::phantom_premium_15a_limits(), "interactive");
+    input = d.get();
+    device = std::move(d);
+  } else if (device_name == "phantom-sim") {
+    const haptic::Trajectory press = haptic::press_cycle(4, 3);
+    device = std::make_unique<haptic::SimulatedPhantom>(
+        [press, top_z](double t) { return Eigen::Vector3d(press(t) + Eigen::Vector3d(0, 0, top_z)); },
+        period);
+  } else if (device_name.rfind("scripted:", 0) == 0) {
+    device = std::make_unique<haptic::ScriptedDevice>(
+        haptic::load_trajectory_csv(device_name.substr(9)), period, haptic::phantom_premium_15a_limits(),
+        static_cast<std::size_t>(a.duration * scene.rates.haptic) + 16);
+  } else {
+    throw std::invalid_argument("--device '" + device_name +
+                                "': expected interactive, phantom-sim or scripted:FILE");
+  }
+
+  haptic::SessionConfig cfg;
+  cfg.duration = a.offscreen ? a.duration : 0;  // on screen: until q
+  cfg.camera_rate = scene.rates.camera;
+  cfg.fem_rate = scene.rates.fem;
+  cfg.servo.rate = scene.rates.haptic;
+  cfg.servo.realtime = !a.no_realtime;
+  cfg.servo.log_capacity = 1 << 15;
+  cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
+  const std::map<std::string, std::string> meta{{"scene", scene.name},
+                                                {"safe_force_N", std::to_string(a.safe_limit)},
+                                                {"device", device_name},
+                                                {"model", stage.name()},
+                                                {"force_model", "FEM (Norton local model, 1 kHz)"}};
+  // Off screen, a recording's samples are the servo loop's own 1 kHz per-tick log.
+  if (a.offscreen && !a.record.empty()) {
+    fs::create_directories(a.record);
+    cfg.log = fs::path(a.record) / "session.csv";
+  }
+  haptic::SessionRunner runner(*device, stage, cfg, nullptr, &std::cerr);
+  if (input) input->set_pose(Eigen::Vector3d(0, 0, top_z + 10));
+  runner.start();
+  haptic::SessionSnapshot snap;
+  while (!runner.snapshot(snap) || snap.surface.empty())
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  Frame frame(mesh, snap, scene);
+  std::cerr << "view: " << device->name() << " on " << stage.name() << "; surface "
+            << frame.rest.vertices.rows() << " vertices, " << frame.rest.triangles.rows() << " triangles\n";
 
   render::ViewerOptions opt;
   opt.offscreen = a.offscreen;
@@ -130,185 +264,179 @@ void run(const ViewArgs& a) {
   opt.height = a.height;
   opt.safe_force_N = a.safe_limit;
   opt.scalar_lo = 0;
-  opt.scalar_hi = a.offscreen ? std::max(a.depth, 0.5) : 5.0;  // fixed colours across a movie
+  opt.scalar_hi = 3;  // mm: fixed colours across a session and a movie
   opt.title = "beatsim view: " + scene.name;
-  render::Viewer viewer(surface, opt);
-  const std::map<std::string, std::string> meta{{"scene", scene.name},
-                                                {"safe_force_N", std::to_string(a.safe_limit)},
-                                                {"deformation", "stand-in Gaussian dent (FEM not merged)"},
-                                                {"force_model", "Roark oracle"}};
-  Eigen::MatrixX3d positions;
-  Eigen::VectorXd magnitude;
-  const Eigen::MatrixX3d dots_rest = tracked_rest(scene);
-  Eigen::MatrixX3d dots;
-  std::vector<std::uint8_t> valid;
+  render::Viewer viewer(frame.rest, opt);
+  FrameTimer timer;
+  const fs::path summary_file = a.summary;
+
+  // One frame: snapshot -> viewer; returns the tool drawn (its force is what is recorded).
+  auto draw = [&](bool paper, bool roark, const std::string& extra) {
+    runner.snapshot(snap);
+    const render::ToolState tool = frame.update(snap, paper, roark);
+    viewer.set_surface(frame.positions, frame.magnitude);
+    viewer.set_dots(frame.dots, frame.valid);
+    viewer.set_tool(tool);
+    std::string status =
+        "t " + std::to_string(snap.time).substr(0, 5) + " s | " +
+        (paper ? "paper collision (viewer's 3-node test; loop: robust)" : "robust collision") + " | " +
+        (roark ? "ROARK ORACLE eq. 4.1 (shown; device gets FEM)" : "FEM force") +
+        (snap.watchdog ? " | WATCHDOG" : "") + extra;
+    viewer.set_hud({snap.vision_fps, snap.fem_hz, snap.haptic_hz, status});
+    return tool;
+  };
 
   if (a.offscreen) {
-    // Scripted press: one press over the duration; haptic samples at 1 kHz, frames at --fps.
     std::optional<render::SessionRecorder> rec;
-    if (!a.record.empty()) rec.emplace(a.record, surface, meta);
-    std::optional<render::PvdSeries> volume;
-    render::Surface volume_nodes;  // the dent applied to every mesh node, for the .vtu series
-    std::optional<render::DentModel> volume_dent;
-    if (!a.vtk.empty()) {
-      volume.emplace(fs::path(a.vtk) / "volume.pvd");
-      volume_nodes.vertices = m.nodes;
-      volume_dent.emplace(volume_nodes, m.node_sets.at("top"), membrane ? 8.0 : 10.0);  // vertex = node
-    }
+    if (!a.record.empty())
+      rec.emplace(a.record, frame.rest, meta, render::SessionRecorder::Samples::external);
     const double shot_time = a.time >= 0 ? a.time : a.duration / 2;
-    const bool only_shot = a.frames.empty() && a.record.empty() && a.vtk.empty();
-    const int nframes = only_shot ? 1 : static_cast<int>(std::floor(a.duration * a.fps)) + 1;
-    bool shot_done = a.screenshot.empty();
-    bool warned = false;
-    double next_sample = 0;
-    for (int f = 0; f < nframes; ++f) {
-      const double t = only_shot ? shot_time : f / a.fps;
-      for (; rec && next_sample <= t + 1e-12; next_sample += 1e-3) {
-        const Eigen::Vector3d p = render::scripted_stylus(next_sample, a.duration, top_z, a.depth);
-        const render::Dent d = dent.probe(p);
-        rec->add_sample({next_sample, p, d.contact_flag ? d.contact - Eigen::Vector3d(0, 0, d.depth_mm) : p,
-                         stand_in_force(d, plate), d.contact_flag});
-      }
-      const Eigen::Vector3d p = render::scripted_stylus(t, a.duration, top_z, a.depth);
-      const render::Dent d = dent.apply(p, positions, magnitude);
-      const Eigen::Vector3d force = stand_in_force(d, plate);
-      move_dots(dent, d, p, dots_rest, dots, valid);
-      viewer.set_surface(positions, magnitude);
-      viewer.set_dots(dots, valid);
-      viewer.set_tool({true, p, d.contact_flag ? d.contact - Eigen::Vector3d(0, 0, d.depth_mm) : p, force,
-                       d.contact_flag});
-      // No vision, FEM or haptic loop runs in a scripted off-screen press: their rates show "-".
-      viewer.set_hud({std::nan(""), std::nan(""), std::nan(""),
-                      "t " + std::to_string(t).substr(0, 5) + " s | scripted | stand-in dent, Roark force"});
-      if (rec) {
-        rec->add_surface(t, positions);
-        rec->add_dots(t, dots, valid);
-      }
-      if (volume) {
-        Eigen::MatrixX3d vp;
-        Eigen::VectorXd vm;
-        volume_dent->apply(p, vp, vm);
-        render::VolumeFields fields;
-        fields.displacement = vp - m.nodes;
-        char name[40];
-        std::snprintf(name, sizeof name, "volume/frame_%06d.vtu", f);
-        render::write_vtu(fs::path(a.vtk) / name, m, fields);
-        volume->add(t, name);
-      }
-      if (!a.frames.empty() || (!shot_done && t >= shot_time - 1e-9)) viewer.render();
-      if (!a.frames.empty()) viewer.save_frame(a.frames, f);
-      if (!shot_done && t >= shot_time - 1e-9) {
-        viewer.screenshot(a.screenshot);
-        shot_done = true;
+    bool shot_done = a.screenshot.empty(), warned = false;
+    int f = 0;       // frames written (distinct session times)
+    long drawn = 0;  // frames drawn, for the pacing
+    const auto start = std::chrono::steady_clock::now();
+    double last_t = -1;
+    while (runner.running()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_seconds();
+      const render::ToolState tool = draw(false, false, " | " + device_name);
+      viewer.render();
+      timer.add(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                thread_cpu_seconds() - c0);
+      if (snap.time > last_t) {  // frames at the session's times (the first may repeat t = 0)
+        if (rec) {
+          rec->add_surface(snap.time, frame.positions);
+          rec->add_dots(snap.time, frame.dots, frame.valid);
+        }
+        if (!a.frames.empty()) viewer.save_frame(a.frames, f);
+        if (!shot_done && snap.time >= shot_time) {
+          viewer.screenshot(a.screenshot);
+          shot_done = true;
+        }
+        last_t = snap.time;
+        ++f;
       }
       if (viewer.force_warning() && !warned)
-        std::cerr << "view: WARNING t = " << t << " s: force " << force.norm() << " N above the safe limit "
-                  << a.safe_limit << " N\n";
+        std::cerr << "view: WARNING t = " << snap.time << " s: force " << tool.force_N.norm()
+                  << " N above the safe limit " << a.safe_limit << " N\n";
       warned = viewer.force_warning();
-      if (nframes > 1 && f % 30 == 0)
-        std::cerr << "view: frame " << f << "/" << nframes << "\r" << std::flush;
+      ++drawn;
+      std::this_thread::sleep_until(start +
+                                    std::chrono::duration<double>(static_cast<double>(drawn) / a.fps));
     }
-    if (!shot_done) {
-      viewer.render();
-      viewer.screenshot(a.screenshot);
-    }
+    if (!shot_done) viewer.screenshot(a.screenshot);
     if (rec) rec->close();
-    if (volume) volume->flush();
-    if (nframes > 1) std::cerr << "\n";
     if (!a.screenshot.empty()) std::cout << "screenshot " << a.screenshot << "\n";
-    if (!a.frames.empty()) std::cout << "frames " << a.frames << "/frame_*.png (" << nframes << ")\n";
+    if (!a.frames.empty()) std::cout << "frames " << a.frames << "/frame_*.png (" << f << ")\n";
     if (rec) std::cout << "session " << a.record << "\n";
-    if (volume) std::cout << "vtk " << (fs::path(a.vtk) / "volume.pvd").string() << "\n";
-    return;
+  } else {
+    render::InteractiveStylus stylus({0, 0, top_z + 10}, 0.5, {beat_radius + 10, beat_radius + 10, 40});
+    std::optional<render::SessionRecorder> rec;
+    int recorded = 0;
+    auto tick = [&]() {
+      if (!runner.running()) return false;
+      input->set_pose(stylus.position(), stylus.buttons());
+      const render::StylusToggles tg = stylus.toggles();
+      if (tg.paused) return true;  // the view (and the recording) hold; the session runs on
+      const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_seconds();
+      if (tg.recording && !rec) {
+        const std::string dir = a.record.empty() ? "session-" + timestamp() : a.record;
+        rec.emplace(dir, frame.rest, meta);
+        std::cerr << "view: recording to " << dir << " (samples at the frame rate)\n";
+      } else if (!tg.recording && rec) {
+        rec->close();
+        std::cerr << "view: recorded " << recorded << " frames to " << rec->dir() << "\n";
+        rec.reset();
+        recorded = 0;
+      }
+      const render::ToolState tool = draw(!tg.robust_collision, !tg.fem_force, rec ? " | REC" : "");
+      if (rec && snap.time > 0) {
+        try {
+          rec->add_sample({snap.time, tool.stylus, tool.proxy, tool.force_N, tool.contact});
+          rec->add_surface(snap.time, frame.positions);
+          rec->add_dots(snap.time, frame.dots, frame.valid);
+          ++recorded;
+        } catch (const std::invalid_argument&) {  // the same tick twice (no new sample): skip
+        }
+      }
+      timer.add(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                thread_cpu_seconds() - c0);
+      return true;
+    };
+    std::cerr << "view: " << render::InteractiveStylus::help() << "\n";
+    viewer.run(
+        &stylus, tick,
+        [&](const std::string&, render::SessionKey k) {
+          if (k == render::SessionKey::reset) input->set_pose(stylus.position(), stylus.buttons());
+        },
+        1.0 / a.fps);
+    if (rec) rec->close();
+    runner.stop();
   }
-
-  // Interactive: the keyboard/mouse stylus drives the dent; v starts and stops recording.
-  render::InteractiveStylus stylus({0, 0, top_z + 10}, 0.5, {plate.radius + 10, plate.radius + 10, 40});
-  std::optional<render::SessionRecorder> rec;
-  const auto start = std::chrono::steady_clock::now();
-  auto last = start;
-  double fps = std::nan("");
-  int recorded = 0;
-  auto tick = [&]() {
-    const auto now = std::chrono::steady_clock::now();
-    const double dt = std::chrono::duration<double>(now - last).count();
-    last = now;
-    if (dt > 0) fps = std::isnan(fps) ? 1 / dt : 0.9 * fps + 0.1 / dt;
-    const render::StylusToggles tg = stylus.toggles();
-    if (tg.paused) return true;
-    const Eigen::Vector3d p = stylus.position();
-    const render::Dent d = dent.apply(p, positions, magnitude);
-    const Eigen::Vector3d force = stand_in_force(d, plate);
-    const Eigen::Vector3d proxy = d.contact_flag ? d.contact - Eigen::Vector3d(0, 0, d.depth_mm) : p;
-    move_dots(dent, d, p, dots_rest, dots, valid);
-    viewer.set_surface(positions, magnitude);
-    viewer.set_dots(dots, valid);
-    viewer.set_tool({true, p, proxy, force, d.contact_flag});
-    std::string status = std::string(tg.robust_collision ? "robust" : "paper") + " collision (stand-in) | " +
-                         (tg.fem_force ? "FEM force (not merged: Roark)" : "Roark force");
-    if (tg.recording && !rec) {
-      const std::string dir = a.record.empty() ? "session-" + timestamp() : a.record;
-      rec.emplace(dir, surface, meta);
-      std::cerr << "view: recording to " << dir << "\n";
-    } else if (!tg.recording && rec) {
-      rec->close();
-      std::cerr << "view: recorded " << recorded << " frames to " << rec->dir() << "\n";
-      rec.reset();
-    }
-    if (rec) {
-      const double t = std::chrono::duration<double>(now - start).count();
-      rec->add_sample({t, p, proxy, force, d.contact_flag});
-      rec->add_surface(t, positions);
-      rec->add_dots(t, dots, valid);
-      ++recorded;
-      status += " | REC";
-    }
-    viewer.set_hud({fps, std::nan(""), std::nan(""), status});
-    return true;
-  };
-  std::cerr << "view: " << render::InteractiveStylus::help() << "\n";
-  viewer.run(
-      &stylus, tick, [](const std::string&, render::SessionKey) {}, 1.0 / a.fps);
-  if (rec) rec->close();
+  const haptic::SessionSummary s = runner.wait();
+  // Frame figures: the viewer thread's update + render + glFinish (wall), and its CPU time (the
+  // GL driver's own threads, llvmpipe under Xvfb, are not in it).
+  const double p50 = percentile(timer.wall_ms, 0.5), p99 = percentile(timer.wall_ms, 0.99);
+  const double cpu50 = percentile(timer.cpu_ms, 0.5), cpu99 = percentile(timer.cpu_ms, 0.99);
+  std::cout << "frames " << timer.wall_ms.size() << ", frame ms p50 " << p50 << ", p99 " << p99
+            << " (viewer CPU ms p50 " << cpu50 << ", p99 " << cpu99 << "); haptic " << s.timing.ticks_total
+            << " ticks, " << s.timing.ticks_missed << " missed; " << s.solves << " FEM solves ("
+            << s.solve_ms_mean << " ms mean)\n";
+  if (!summary_file.empty()) {
+    std::ofstream js(summary_file);
+    if (!js) throw std::runtime_error(summary_file.string() + ": cannot write");
+    js << "{\n  \"frames\": " << timer.wall_ms.size() << ",\n  \"frame_ms_p50\": " << p50
+       << ",\n  \"frame_ms_p99\": " << p99 << ",\n  \"frame_ms_max\": " << percentile(timer.wall_ms, 1.0)
+       << ",\n  \"first_frame_ms\": " << timer.first_ms << ",\n  \"viewer_cpu_ms_p50\": " << cpu50
+       << ",\n  \"viewer_cpu_ms_p99\": " << cpu99
+       << ",\n  \"surface_vertices\": " << frame.rest.vertices.rows() << ",\n  \"tets\": " << mesh.tet_count()
+       << ",\n  \"haptic_ticks\": " << s.timing.ticks_total
+       << ",\n  \"haptic_ticks_missed\": " << s.timing.ticks_missed << ",\n  \"fem_solves\": " << s.solves
+       << ",\n  \"fem_solve_ms_mean\": " << s.solve_ms_mean << ",\n  \"camera_frames\": " << s.frames
+       << ",\n  \"duration_s\": " << s.duration << "\n}\n";
+  }
 }
 
 const Command command(60, [](CLI::App& root) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* cmd = root.add_subcommand(
       "view",
-      "Live VTK view of a scene's tissue surface with the stylus, its proxy and the force.\n"
-      "The surface is updated in place every frame, coloured by displacement magnitude (mm) with a\n"
-      "scalar bar; the force (N) is an arrow; the heads-up line shows rates and the force, and a\n"
-      "warning appears above --safe-limit. Interactive: arrows, a/z and Ctrl+drag move the stylus;\n"
-      "space pause, r reset, c collision, f force model, v record a session, q quit.\n"
-      "The mesh is the scene's (mesh::make_mesh; --cells: a structured preview mesh). STAND-IN until\n"
-      "the FEM is wired in: a Gaussian dent under the stylus and the Roark force (heart patch: a\n"
-      "clamped disc of its half-width);\n"
-      "dots (white; red = lost) are the scene's dots moved by the dent, lost under the stylus.\n"
-      "Off screen (under xvfb-run) a scripted press runs for --duration: --screenshot, PNG --frames\n"
-      "for movies, --record a session (1 kHz samples), --vtk a .vtu/.pvd volume series.\n"
-      "Example: xvfb-run -a beatsim view --scene membrane --offscreen --screenshot view.png");
+      "A live training session on the FEM model, drawn by VTK: the session (vision stand-in at the\n"
+      "camera rate, the FEM stage of apps/fem_stage.hpp at the FEM rate, the 1 kHz haptic loop) runs\n"
+      "in the background and the scene's top surface is redrawn in place at <= --fps, coloured by\n"
+      "displacement magnitude (mm) with a scalar bar; the stylus, its proxy and the force (N) as an\n"
+      "arrow; dots (white; red = hidden by the stylus); the heads-up line shows the measured vision\n"
+      "fps, FEM Hz, haptic Hz and the force, and a warning above --safe-limit. The membrane is clamped\n"
+      "at its rim, the heart patch at its base, both moved by the scripted beat (1.2 Hz).\n"
+      "On screen the stylus is yours (--device interactive): arrows, a/z and Ctrl+drag move it;\n"
+      "space pauses the view, r resets the stylus, c shows the paper's 3-node collision test instead\n"
+      "of the loop's robust proxy, f shows the Roark oracle (eq. 4.1 from the proxy depth) instead of\n"
+      "the FEM force, v records a session (see beatsim replay/report), q quits.\n"
+      "Off screen (under xvfb-run) a device drives it for --duration s: phantom-sim (a simulated\n"
+      "PHANToM pressing every 4 s) or scripted:FILE (CSV t_s,x_mm,y_mm,z_mm); --screenshot, PNG\n"
+      "--frames, --record (1 kHz samples, surface series), --summary (frame ms p50/p99 JSON).\n"
+      "A coarse mesh keeps the FEM at its rate: --set mesh.edge_length=8.\n"
+      "Example: xvfb-run -a beatsim view --scene membrane --set mesh.edge_length=8 --offscreen "
+      "--screenshot view.png");
   add_scene_options(*cmd, args->scene);
-  cmd->add_option("--colour-by", args->colour_by, "displacement (|u|, mm) or von-mises (MPa, needs the FEM)")
-      ->capture_default_str();
-  cmd->add_flag("--offscreen", args->offscreen, "Render without a window (scripted stylus)");
+  cmd->add_option("--device", args->device,
+                  "interactive (default on screen), phantom-sim (default off screen) or scripted:FILE");
+  cmd->add_flag("--offscreen", args->offscreen, "Render without a window (a device drives the stylus)");
   cmd->add_option("--screenshot", args->screenshot, "PNG of the frame at --time (off screen)");
   cmd->add_option("--frames", args->frames, "Directory for a PNG sequence frame_000000.png ... (off screen)");
   cmd->add_option("--record", args->record, "Session directory to record (see beatsim replay/report)");
-  cmd->add_option("--vtk", args->vtk,
-                  "Directory for volume.pvd + .vtu frames with displacement (off screen)");
-  cmd->add_option("--duration", args->duration, "Scripted press duration, s")->capture_default_str();
-  cmd->add_option("--fps", args->fps, "Frames per second (off screen: frame times; on screen: refresh)")
-      ->capture_default_str();
-  cmd->add_option("--time", args->time, "Time of the --screenshot, s (default: mid press, the deepest)");
-  cmd->add_option("--depth", args->depth, "Scripted maximum indentation, mm")->capture_default_str();
+  cmd->add_option("--summary", args->summary, "JSON of the frame times and session rates");
+  cmd->add_option("--duration", args->duration, "Off-screen session length, s")->capture_default_str();
+  cmd->add_option("--fps", args->fps, "Viewer frames per second, at most 30")->capture_default_str();
+  cmd->add_option("--time", args->time, "Session time of the --screenshot, s (default: mid session)");
   cmd->add_option("--safe-limit", args->safe_limit, "Safe force on tissue, N (warning above)")
       ->capture_default_str();
+  cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the haptic local model, 1..12")
+      ->capture_default_str();
+  cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
   cmd->add_option("--width", args->width, "Window width, pixels")->capture_default_str();
   cmd->add_option("--height", args->height, "Window height, pixels")->capture_default_str();
-  cmd->add_option("--cells", args->cells,
-                  "Use a structured preview mesh of NX NY NZ cells (6 tets each) instead of TetGen's")
-      ->expected(3);
   cmd->callback([args] { run(*args); });
 });
 

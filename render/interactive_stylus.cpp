@@ -6,7 +6,7 @@
 
 namespace beatsim::render {
 namespace {
-constexpr std::uint32_t kPaused = 1, kRobust = 2, kRoark = 4, kRecording = 8;
+constexpr std::uint32_t kPaused = 1, kPaper = 2, kRoark = 4, kRecording = 8;
 }
 
 InteractiveStylus::InteractiveStylus(const Eigen::Vector3d& home, double step_mm,
@@ -40,7 +40,7 @@ Eigen::Vector3d InteractiveStylus::position() const {
 
 StylusToggles InteractiveStylus::toggles() const {
   const std::uint32_t t = toggles_.load(std::memory_order_acquire);
-  return {(t & kPaused) != 0, (t & kRobust) != 0, (t & kRoark) == 0, (t & kRecording) != 0};
+  return {(t & kPaused) != 0, (t & kPaper) == 0, (t & kRoark) == 0, (t & kRecording) != 0};
 }
 
 void InteractiveStylus::move_by(const Eigen::Vector3d& d) {
@@ -71,7 +71,7 @@ SessionKey InteractiveStylus::key(const std::string& k) {
   if (k == "Next" || k == "z") return move_by({0, 0, -step_}), SessionKey::none;
   if (k == "space") return flip(kPaused), SessionKey::pause;
   if (k == "r") return reset(), SessionKey::reset;
-  if (k == "c") return flip(kRobust), SessionKey::toggle_collision;
+  if (k == "c") return flip(kPaper), SessionKey::toggle_collision;
   if (k == "f") return flip(kRoark), SessionKey::toggle_force_model;
   if (k == "v") return flip(kRecording), SessionKey::record;
   if (k == "q" || k == "Escape") return SessionKey::quit;

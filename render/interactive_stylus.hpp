@@ -18,8 +18,8 @@ enum class SessionKey { none, pause, reset, toggle_collision, toggle_force_model
 
 struct StylusToggles {
   bool paused = false;
-  bool robust_collision = false;  // false: the paper's 47-node collision test
-  bool fem_force = true;          // false: the paper's Roark force
+  bool robust_collision = true;  // false: the paper's 47-node collision test
+  bool fem_force = true;         // false: the paper's Roark force
   bool recording = false;
 };
 

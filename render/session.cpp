@@ -23,12 +23,14 @@ const std::string& session_csv_header() {
 }
 
 SessionRecorder::SessionRecorder(const fs::path& dir, const Surface& surface,
-                                 const std::map<std::string, std::string>& meta)
+                                 const std::map<std::string, std::string>& meta, Samples samples)
     : dir_(dir), surface_(surface), last_t_(-std::numeric_limits<double>::infinity()) {
   fs::create_directories(dir_);
-  csv_.open(dir_ / "session.csv");
-  if (!csv_) throw std::runtime_error((dir_ / "session.csv").string() + ": cannot write");
-  csv_ << session_csv_header() << "\n" << std::setprecision(10);
+  if (samples == Samples::own) {
+    csv_.open(dir_ / "session.csv");
+    if (!csv_) throw std::runtime_error((dir_ / "session.csv").string() + ": cannot write");
+    csv_ << session_csv_header() << "\n" << std::setprecision(10);
+  }
   std::ofstream m(dir_ / "meta.txt");
   for (const auto& [k, v] : meta) {
     if (k.find(':') != std::string::npos || k.find('\n') != std::string::npos ||
@@ -47,6 +49,9 @@ SessionRecorder::~SessionRecorder() {
 }
 
 void SessionRecorder::add_sample(const SessionSample& s) {
+  if (!csv_.is_open())
+    throw std::logic_error((dir_ / "session.csv").string() +
+                           ": the samples of this session have another writer");
   if (!std::isfinite(s.t) || !s.stylus.allFinite() || !s.proxy.allFinite() || !s.force.allFinite())
     throw std::invalid_argument((dir_ / "session.csv").string() + ": sample at t = " + std::to_string(s.t) +
                                 " is not finite");

@@ -48,8 +48,12 @@ class PvdSeries;
 // finishes the files.
 class SessionRecorder {
  public:
+  // samples: own writes session.csv from add_sample(); external leaves session.csv to another
+  // writer (the haptic loop's 1 kHz per-tick log, which read_session_log reads), and add_sample()
+  // then throws std::logic_error.
+  enum class Samples { own, external };
   SessionRecorder(const std::filesystem::path& dir, const Surface& surface,
-                  const std::map<std::string, std::string>& meta = {});
+                  const std::map<std::string, std::string>& meta = {}, Samples samples = Samples::own);
   ~SessionRecorder();
   SessionRecorder(const SessionRecorder&) = delete;
   SessionRecorder& operator=(const SessionRecorder&) = delete;

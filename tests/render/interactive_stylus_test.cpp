@@ -20,8 +20,9 @@ TEST(InteractiveStylus, KeysMoveAndToggle) {
   EXPECT_TRUE(s.toggles().fem_force);
   EXPECT_EQ(s.key("f"), SessionKey::toggle_force_model);
   EXPECT_FALSE(s.toggles().fem_force);
+  EXPECT_TRUE(s.toggles().robust_collision);  // the session's default
   EXPECT_EQ(s.key("c"), SessionKey::toggle_collision);
-  EXPECT_TRUE(s.toggles().robust_collision);
+  EXPECT_FALSE(s.toggles().robust_collision);
   EXPECT_EQ(s.key("space"), SessionKey::pause);
   EXPECT_TRUE(s.toggles().paused);
   EXPECT_EQ(s.key("v"), SessionKey::record);
