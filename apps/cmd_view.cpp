@@ -135,10 +135,9 @@ struct Frame {
     for (std::size_t i = 0; i < dot_vertex.size(); ++i) {
       const auto d = static_cast<Eigen::Index>(i);
       dots.row(d) = positions.row(dot_vertex[i]);
-      // A dot under the instrument (within 4 mm in plan, stylus above it) is hidden from the
-      // cameras: marked lost, as the tracker would.
-      valid[i] =
-          !((dots.row(d).head<2>() - s.stylus.head<2>().transpose()).norm() < 4 && s.stylus.z() > dots(d, 2));
+      // A dot under the instrument (within 4 mm in plan of the tip: the shaft rises from there
+      // towards the cameras, at any depth) is hidden from them: marked lost, as the tracker would.
+      valid[i] = (dots.row(d).head<2>() - s.stylus.head<2>().transpose()).norm() >= 4;
     }
     render::ToolState tool{true, s.stylus, s.proxy, s.force, s.contact};
     if (paper) {
@@ -185,6 +184,9 @@ void run(const ViewArgs& a) {
   if (!a.offscreen && (!a.screenshot.empty() || !a.frames.empty()))
     throw std::invalid_argument("--screenshot and --frames need --offscreen");
   const std::string device_name = a.device.empty() ? (a.offscreen ? "phantom-sim" : "interactive") : a.device;
+  if (device_name != "interactive" && device_name != "phantom-sim" && device_name.rfind("scripted:", 0) != 0)
+    throw std::invalid_argument("--device '" + device_name +
+                                "': expected interactive, phantom-sim or scripted:FILE");
   if (a.offscreen && device_name == "interactive")
     throw std::invalid_argument("--device interactive needs a window (drop --offscreen)");
 

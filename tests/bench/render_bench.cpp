@@ -1,8 +1,12 @@
 // Render benchmarks (run under xvfb-run): frame time of the viewer updating the surface of a
-// 100 000-tet heart patch in place, off screen, alone and with a 1 kHz "haptic" thread running;
-// and the cost of boundary extraction and .vtu output at that size. Floor: frame <= 33 ms.
-// The mesh is the scene's heart patch from mesh::make_mesh (TetGen) with linear tets and the edge
-// length that gives >= 100 000 tets; the deformation is the stand-in dent (render/dent_model.hpp).
+// 100 000-tet heart patch in place, off screen, alone and with the real 1 kHz servo loop
+// (haptic::ServoLoop on a scripted device, rendering a synthetic membrane's contact model) in a
+// thread beside it; and the cost of boundary extraction and .vtu output at that size.
+// Floor: frame <= 33 ms. The mesh is the scene's heart patch from mesh::make_mesh (TetGen) with
+// linear tets and the edge length that gives >= 100 000 tets; every frame moves every surface
+// vertex (a travelling bump computed here: the viewer's cost does not depend on where the
+// positions come from). Counters: process CPU per frame (our threads, the servo thread and the
+// GL driver's), the viewer thread's own CPU, and the servo loop's measured rate and misses.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -10,14 +14,17 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <numbers>
 #include <thread>
 
-#include "fem/roark.hpp"
+#include "haptic/latest_value.hpp"
+#include "haptic/pipeline.hpp"
+#include "haptic/scripted_device.hpp"
+#include "haptic/servo_loop.hpp"
+#include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "render/boundary_surface.hpp"
-#include "render/dent_model.hpp"
-#include "render/preview_mesh.hpp"
 #include "render/viewer.hpp"
 #include "render/vtk_io.hpp"
 
@@ -39,7 +46,6 @@ mesh::TetMesh heart_patch_100k() {
 struct HeartPatch {
   mesh::TetMesh mesh = heart_patch_100k();
   render::Surface surface = render::boundary_surface(mesh);
-  render::DentModel dent{surface, render::DentModel::vertices_of(surface, mesh.node_sets.at("top")), 10.0};
 };
 
 const HeartPatch& patch() {
@@ -47,83 +53,108 @@ const HeartPatch& patch() {
   return p;
 }
 
+double seconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// The servo loop of a session, on its own thread: a scripted hand circling 2 mm deep on a
+// synthetic membrane's contact model, published once.
+struct ServoThread {
+  haptic::SyntheticMembrane membrane{{.rings = 20, .centre_stiffness = 0.39, .contact_nodes = 12},
+                                     haptic::beating_rim(39)};
+  haptic::LatestValue<haptic::ContactModel> models;
+  haptic::ScriptedDevice device{[](double t) {
+                                  const double a = 2 * std::numbers::pi * t;
+                                  return Eigen::Vector3d(4 + 5 * std::cos(a), 3 + 5 * std::sin(a),
+                                                         t < 0.2 ? 3.0 : -2.0);
+                                },
+                                1e-3, haptic::phantom_premium_15a_limits(), 16};
+  haptic::HapticPipeline pipeline{haptic::phantom_premium_15a_limits(), {}, 1e-3};
+  haptic::ServoLoop loop{device, pipeline, models, haptic::ServoConfig{}};
+  std::atomic<bool> stop{false};
+  std::thread thread;
+  ServoThread() {
+    haptic::ContactFeedback fb;
+    fb.stylus = {4, 3, 0};
+    membrane.refresh(0.1, fb, 1, models.back());
+    haptic::prepare_contact_model(models.back());
+    models.publish();
+    device.open();
+    thread = std::thread([this] { loop.run(1e6, &stop); });
+  }
+  void finish() {
+    stop = true;
+    if (thread.joinable()) thread.join();
+  }
+  ~ServoThread() { finish(); }
+};
+
 // update: false renders the same scene again (the cost of drawing alone, for comparison).
-void frame_loop(benchmark::State& state, bool haptic_thread, bool update = true) {
+void frame_loop(benchmark::State& state, bool servo_thread, bool update = true) {
   const HeartPatch& p = patch();
   render::ViewerOptions opt;
   opt.offscreen = true;
   opt.width = 1024;
   opt.height = 768;
   opt.scalar_lo = 0;
-  opt.scalar_hi = 5;
+  opt.scalar_hi = 3;
   opt.safe_force_N = 3;
   render::Viewer viewer(p.surface, opt);
-  Eigen::MatrixX3d positions = p.surface.vertices;
+  const Eigen::MatrixX3d& rest = p.surface.vertices;
+  Eigen::MatrixX3d positions = rest;
   Eigen::VectorXd magnitude = Eigen::VectorXd::Zero(positions.rows());
-  const double top_z = p.dent.probe({0, 0, 1e3}).contact.z();
-
-  // A stand-in servo loop: probe the surface and evaluate the Roark force every 1 ms.
-  std::atomic<bool> stop{false};
-  std::atomic<long> ticks{0};
-  std::thread haptic;
-  if (haptic_thread)
-    haptic = std::thread([&] {
-      const fem::Plate plate{27.2, 0.45, 30, 12};
-      auto next = std::chrono::steady_clock::now();
-      double t = 0;
-      while (!stop.load(std::memory_order_relaxed)) {
-        const render::Dent d = p.dent.probe(render::scripted_stylus(t, 4.0, top_z, 4.0));
-        benchmark::DoNotOptimize(fem::roark_force_from_deflection(d.depth_mm, 0, plate));
-        ticks.fetch_add(1, std::memory_order_relaxed);
-        t += 1e-3;
-        next += std::chrono::microseconds(1000);
-        std::this_thread::sleep_until(next);
-      }
-    });
+  std::unique_ptr<ServoThread> servo;
+  if (servo_thread) servo = std::make_unique<ServoThread>();
 
   double t = 0;
   for (int warm = 0; warm < 3; ++warm) viewer.render();
   const auto start = std::chrono::steady_clock::now();
-  const long ticks_at_start = ticks.load();
-  // CPU time of the whole process (our thread and the GL driver's, llvmpipe under Xvfb): on a
-  // shared machine the wall time depends on the others' load, the CPU time per frame much less.
-  timespec cpu0{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
+  const std::uint64_t ticks_at_start = servo ? servo->loop.ticks() : 0;
+  const double cpu0 = seconds(CLOCK_PROCESS_CPUTIME_ID), own0 = seconds(CLOCK_THREAD_CPUTIME_ID);
   for (auto _ : state) {
     if (!update) {
       viewer.render();
       continue;
     }
-    const Eigen::Vector3d stylus = render::scripted_stylus(t, 4.0, top_z, 4.0);
-    const render::Dent d = p.dent.apply(stylus, positions, magnitude);
+    // A 3 mm bump travelling round a 15 mm circle, plus a 1 mm beat of the whole patch.
+    const Eigen::Vector3d c(15 * std::cos(t), 15 * std::sin(t), 0);
+    const double beat = std::sin(2 * std::numbers::pi * 1.2 * t);
+    for (Eigen::Index v = 0; v < rest.rows(); ++v) {
+      const double r2 = (rest.row(v).head<2>() - c.head<2>().transpose()).squaredNorm();
+      const double dz = beat - 3 * std::exp(-r2 / 128);
+      positions(v, 2) = rest(v, 2) + dz;
+      magnitude(v) = std::abs(dz);
+    }
     viewer.set_surface(positions, magnitude);
-    viewer.set_tool({true, stylus, d.contact, {0, 0, d.depth_mm}, d.contact_flag});
-    viewer.set_hud({30, 30, 1000, "bench"});
+    viewer.set_tool({true, c + Eigen::Vector3d(0, 0, 20), c + Eigen::Vector3d(0, 0, 17), {0, 0, 1.2}, true});
+    viewer.set_hud({30, 30, 1000, "bench t " + std::to_string(t).substr(0, 5)});
     viewer.render();
     t += 1.0 / 30;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  timespec cpu1{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
-  const double cpu = static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
-                     1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec);
-  state.counters["process_cpu_ms_per_frame"] =
-      1e3 * cpu / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
-  stop = true;
-  if (haptic.joinable()) haptic.join();
+  const double frames = static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["process_cpu_ms_per_frame"] = 1e3 * (seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0) / frames;
+  state.counters["viewer_thread_cpu_ms_per_frame"] = 1e3 * (seconds(CLOCK_THREAD_CPUTIME_ID) - own0) / frames;
+  if (servo) {
+    state.counters["haptic_Hz"] = static_cast<double>(servo->loop.ticks() - ticks_at_start) / wall;
+    servo->finish();
+    const haptic::TimingStats st = servo->loop.stats();
+    state.counters["haptic_ticks_missed"] = static_cast<double>(st.ticks_missed);
+    state.counters["haptic_within_0.2ms"] = st.within_fraction;
+  }
   state.counters["tets"] = p.mesh.tet_count();
   state.counters["triangles"] = static_cast<double>(p.surface.triangles.rows());
-  state.counters["fps"] =
-      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  if (haptic_thread) state.counters["haptic_Hz"] = static_cast<double>(ticks.load() - ticks_at_start) / wall;
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }
 
 void BM_ViewerFrame_HeartPatch100k(benchmark::State& state) { frame_loop(state, false); }
-void BM_ViewerFrame_HeartPatch100k_WithHapticThread(benchmark::State& state) { frame_loop(state, true); }
+void BM_ViewerFrame_HeartPatch100k_WithServoLoop(benchmark::State& state) { frame_loop(state, true); }
 void BM_ViewerRenderOnly_HeartPatch100k(benchmark::State& state) { frame_loop(state, false, false); }
 BENCHMARK(BM_ViewerFrame_HeartPatch100k)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_ViewerRenderOnly_HeartPatch100k)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_ViewerFrame_HeartPatch100k_WithHapticThread)
+BENCHMARK(BM_ViewerFrame_HeartPatch100k_WithServoLoop)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);

@@ -1,10 +1,5 @@
 // The view, replay and report commands end to end (off screen, under xvfb-run).
 #include <gtest/gtest.h>
-#include <vtkDataArray.h>
-#include <vtkNew.h>
-#include <vtkPointData.h>
-#include <vtkUnstructuredGrid.h>
-#include <vtkXMLUnstructuredGridReader.h>
 
 #include <fstream>
 #include <sstream>
@@ -21,73 +16,108 @@ using test::run_beatsim;
 
 const std::array<int, 3> kBackground{31, 33, 41};
 
-TEST(RenderCli, ViewScreenshotShowsTheSurface) {
+// A scripted hand for `view --device scripted:FILE`: from 6 mm above the membrane's centre down to
+// depth_mm below its rest top (z = 0) by t = 0.4 s, held to the end.
+fs::path press_file(const fs::path& dir, const std::string& name, double depth_mm) {
+  const fs::path f = dir / (name + ".csv");
+  std::ofstream out(f);
+  out << "t_s,x_mm,y_mm,z_mm\n0,0,0,6\n0.4,0,0," << -depth_mm << "\n100,0,0," << -depth_mm << "\n";
+  return f;
+}
+
+// Column c of a CSV with a header, by name.
+std::vector<double> csv_column(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string line, cell;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  int col = -1;
+  for (int k = 0; std::getline(hs, cell, ','); ++k)
+    if (cell == name) col = k;
+  std::vector<double> v;
+  while (col >= 0 && std::getline(in, line)) {
+    std::stringstream ss(line);
+    for (int k = 0; std::getline(ss, cell, ','); ++k)
+      if (k == col) v.push_back(std::stod(cell));
+  }
+  return v;
+}
+
+const std::string kCoarse = " --scene membrane --set mesh.edge_length=8 --no-realtime ";
+
+TEST(RenderCli, ViewRunsTheFemSessionAndShowsTheSurface) {
   const fs::path dir = test::scratch_dir("cli_view_shot");
-  const auto r = run_beatsim("view --scene membrane --offscreen --width 400 --height 300 --screenshot '" +
-                             (dir / "v.png").string() + "'");
+  const auto r = run_beatsim("view" + kCoarse +
+                             "--offscreen --width 400 --height 300 --duration 1.2 --device scripted:'" +
+                             press_file(dir, "press", 3).string() + "' --time 0.9 --screenshot '" +
+                             (dir / "v.png").string() + "' --summary '" + (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto img = test::read_png(dir / "v.png");
   ASSERT_EQ(img.width, 400);
   ASSERT_EQ(img.height, 300);
+  EXPECT_GT(test::distance(img.at(200, 150), kBackground), 60);  // the membrane in the middle
+  EXPECT_LE(test::distance(img.at(3, 150), kBackground), 6);     // background at the edge
+  // The session really ran: FEM solves at the FEM rate, the servo loop at 1 kHz, frames timed.
+  const std::string js = test::slurp(dir / "s.json");
+  for (const char* key : {"\"frame_ms_p50\"", "\"frame_ms_p99\"", "\"fem_solves\"", "\"haptic_ticks\""})
+    EXPECT_NE(js.find(key), std::string::npos) << key;
+  EXPECT_NE(r.out.find("frame ms p50"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("FemModel"), std::string::npos) << r.err;
+}
+
+TEST(RenderCli, ViewRunsTheHeartPatchHeldAtItsBase) {
+  const fs::path dir = test::scratch_dir("cli_view_heart");
+  const auto r = run_beatsim(
+      "view --scene heart_patch --no-realtime --offscreen --width 400 --height 300 "
+      "--duration 1 --screenshot '" +
+      (dir / "h.png").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto img = test::read_png(dir / "h.png");
   EXPECT_GT(test::distance(img.at(200, 150), kBackground), 60);
   EXPECT_LE(test::distance(img.at(3, 150), kBackground), 6);
-  // Mid press at 4.5 mm: the dent is red somewhere near the centre of the image.
-  int red = 0;
-  for (int y = 75; y < 225; ++y)
-    for (int x = 100; x < 300; ++x)
-      red += img.at(x, y)[0] > 180 && img.at(x, y)[1] < 80 && img.at(x, y)[2] < 80;
-  EXPECT_GT(red, 30);
+  EXPECT_NE(r.err.find("FemModel"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("FEM solves"), std::string::npos) << r.out;
 }
 
 TEST(RenderCli, RecordReplayReportRoundTrip) {
   const fs::path dir = test::scratch_dir("cli_session");
   const fs::path s1 = dir / "deep", s2 = dir / "gentle";
-  auto r =
-      run_beatsim("view --offscreen --width 320 --height 240 --duration 1 --fps 10 --depth 4.5 --record '" +
-                  s1.string() + "' --vtk '" + (dir / "vtk").string() + "'");
+  auto r = run_beatsim("view" + kCoarse +
+                       "--offscreen --width 320 --height 240 --duration 1.5 --fps 10 --device scripted:'" +
+                       press_file(dir, "deep", 6).string() + "' --record '" + s1.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = run_beatsim("view --offscreen --width 320 --height 240 --duration 1 --fps 10 --depth 1 --record '" +
-                  s2.string() + "'");
+  r = run_beatsim("view" + kCoarse +
+                  "--offscreen --width 320 --height 240 --duration 1.5 --fps 10 --device scripted:'" +
+                  press_file(dir, "gentle", 0.5).string() + "' --record '" + s2.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
-  // The .vtu series: 11 steps at i / 10 s, each with a displacement array, read by VTK.
-  const auto steps = read_pvd(dir / "vtk" / "volume.pvd");
-  ASSERT_EQ(steps.size(), 11u);
-  double max_u = 0;
-  for (size_t i = 0; i < steps.size(); ++i) {
-    EXPECT_NEAR(steps[i].first, i / 10.0, 1e-12);
-    vtkNew<vtkXMLUnstructuredGridReader> reader;
-    reader->SetFileName(steps[i].second.c_str());
-    reader->Update();
-    vtkDataArray* u = reader->GetOutput()->GetPointData()->GetArray("displacement");
-    ASSERT_NE(u, nullptr) << steps[i].second;
-    for (vtkIdType p = 0; p < u->GetNumberOfTuples(); ++p)
-      max_u = std::max(max_u, std::abs(u->GetComponent(p, 2)));
-  }
-  EXPECT_NEAR(max_u, 4.5, 0.5);  // the scripted press reaches its depth at mid time
-
-  // 1 kHz samples over 1 s; the surface series at 10 fps.
+  // The servo loop's own log: ~1 kHz samples over 1.5 s.
   const SessionLog log = read_session_log(s1);
-  EXPECT_EQ(log.samples.size(), 1001u);
-  EXPECT_EQ(read_pvd(s1 / "surface.pvd").size(), 11u);
-  // The membrane's 31 dots (paper 5.1) with their validity; some are lost under the stylus.
+  EXPECT_GT(log.samples.size(), 1300u);
+  EXPECT_LT(log.samples.size(), 1600u);
+  // The surface series: ~10 fps with increasing true times, the FEM's displacement on every frame,
+  // larger under the deep press than under the gentle one at the end.
+  auto max_u_last = [](const fs::path& s) {
+    const auto steps = read_pvd(s / "surface.pvd");
+    EXPECT_GE(steps.size(), 10u);
+    EXPECT_LE(steps.size(), 16u);
+    for (size_t i = 1; i < steps.size(); ++i) EXPECT_GT(steps[i].first, steps[i - 1].first);
+    const PolyFrame f = read_vtp(steps.back().second, "displacement");
+    return f.values.rowwise().norm().maxCoeff();
+  };
+  EXPECT_GT(max_u_last(s1), max_u_last(s2));
+  // The membrane's 31 dots with their validity; those under the stylus are lost.
   const auto dot_steps = read_pvd(s1 / "dots.pvd");
-  ASSERT_EQ(dot_steps.size(), 11u);
-  int lost = 0;
-  for (const auto& [t, file] : dot_steps) {
-    const PolyFrame d = read_vtp(file, "valid");
-    ASSERT_EQ(d.points.rows(), 31);
-    lost += static_cast<int>((d.values.array() == 0).count());
-  }
-  EXPECT_GT(lost, 0);
+  ASSERT_GE(dot_steps.size(), 10u);
+  const PolyFrame d = read_vtp(dot_steps.back().second, "valid");
+  ASSERT_EQ(d.points.rows(), 31);
+  EXPECT_GT((d.values.array() == 0).count(), 0);
 
   r = run_beatsim("replay '" + s1.string() + "' --offscreen --width 320 --height 240 --fps 5 --frames '" +
                   (dir / "frames").string() + "' --time 0.5 --screenshot '" + (dir / "r.png").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(fs::exists(dir / "frames" / "frame_000005.png"));
-  EXPECT_FALSE(fs::exists(dir / "frames" / "frame_000006.png"));
   EXPECT_GT(test::distance(test::read_png(dir / "r.png").at(160, 120), kBackground), 60);
-  EXPECT_NE(r.err.find("WARNING"), std::string::npos) << "4.5 mm exceeds the 1.5 N default: " << r.err;
 
   r = run_beatsim("report '" + s1.string() + "' '" + s2.string() + "' -o '" + (dir / "report").string() +
                   "' --safe-limit 1.0");
@@ -98,24 +128,21 @@ TEST(RenderCli, RecordReplayReportRoundTrip) {
     EXPECT_NE(md.find(key), std::string::npos) << key;
   EXPECT_TRUE(fs::exists(dir / "report" / "force.png"));
   EXPECT_TRUE(fs::exists(dir / "report" / "path.png"));
-  // The printed peak force equals the largest |F| of the CSV rows, computed here independently.
+  // The printed peak force equals the largest |F| of the log's rows, computed here independently.
+  const auto fx = csv_column(s1 / "session.csv", "force_x_N"),
+             fy = csv_column(s1 / "session.csv", "force_y_N"),
+             fz = csv_column(s1 / "session.csv", "force_z_N");
+  ASSERT_EQ(fx.size(), log.samples.size());
   double peak = 0;
-  std::ifstream csv(s1 / "session.csv");
-  std::string line;
-  std::getline(csv, line);
-  while (std::getline(csv, line)) {
-    std::stringstream ss(line);
-    std::string c;
-    std::vector<double> v;
-    while (std::getline(ss, c, ',')) v.push_back(std::stod(c));
-    peak = std::max(peak, std::sqrt(v[7] * v[7] + v[8] * v[8] + v[9] * v[9]));
-  }
+  for (size_t i = 0; i < fx.size(); ++i)
+    peak = std::max(peak, std::sqrt(fx[i] * fx[i] + fy[i] * fy[i] + fz[i] * fz[i]));
   std::stringstream out(r.out);
+  std::string line;
   std::getline(out, line);  // header
   std::getline(out, line);  // deep
   const auto first = line.find(','), second = line.find(',', first + 1);
-  EXPECT_NEAR(std::stod(line.substr(first + 1, second - first - 1)), peak, 1e-4 * peak);
-  EXPECT_GT(peak, 1.0);
+  EXPECT_NEAR(std::stod(line.substr(first + 1, second - first - 1)), peak, 1e-3 * peak + 1e-5);
+  EXPECT_GT(peak, 1.0);  // 6 mm into the membrane through the 3 N/mm coupling
 }
 
 TEST(RenderCli, CompareWritesItsCharts) {
@@ -138,9 +165,9 @@ TEST(RenderCli, CompareWritesItsCharts) {
 }
 
 TEST(RenderCli, BadInputExitsTwoWithAMessage) {
-  auto r = run_beatsim("view --offscreen --colour-by von-mises --screenshot /tmp/x.png");
+  auto r = run_beatsim("view --offscreen --device nonsense --screenshot /tmp/x.png");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--colour-by"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--device"), std::string::npos) << r.err;
   r = run_beatsim("view --screenshot /tmp/x.png");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--offscreen"), std::string::npos) << r.err;
