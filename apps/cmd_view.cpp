@@ -61,6 +61,9 @@ double thread_cpu_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+// JSON has no NaN: a figure that could not be measured is null.
+std::string json_number(double v) { return std::isfinite(v) ? std::to_string(v) : "null"; }
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return std::nan("");
   std::sort(v.begin(), v.end());
@@ -384,19 +387,25 @@ void run(const ViewArgs& a) {
   std::cout << "frames " << timer.wall_ms.size() << ", frame ms p50 " << p50 << ", p99 " << p99
             << " (viewer CPU ms p50 " << cpu50 << ", p99 " << cpu99 << "); haptic " << s.timing.ticks_total
             << " ticks, " << s.timing.ticks_missed << " missed; " << s.solves << " FEM solves ("
-            << s.solve_ms_mean << " ms mean)\n";
+            << s.solve_ms_mean << " ms mean); servo " << s.servo_cpu
+            << (s.worker_fifo ? ", workers SCHED_FIFO" : ", workers not real time") << ", servo loop "
+            << s.timing.scheduling << "\n";
   if (!summary_file.empty()) {
     std::ofstream js(summary_file);
     if (!js) throw std::runtime_error(summary_file.string() + ": cannot write");
-    js << "{\n  \"frames\": " << timer.wall_ms.size() << ",\n  \"frame_ms_p50\": " << p50
-       << ",\n  \"frame_ms_p99\": " << p99 << ",\n  \"frame_ms_max\": " << percentile(timer.wall_ms, 1.0)
-       << ",\n  \"first_frame_ms\": " << timer.first_ms << ",\n  \"viewer_cpu_ms_p50\": " << cpu50
-       << ",\n  \"viewer_cpu_ms_p99\": " << cpu99
+    js << "{\n  \"frames\": " << timer.wall_ms.size() << ",\n  \"frame_ms_p50\": " << json_number(p50)
+       << ",\n  \"frame_ms_p99\": " << json_number(p99)
+       << ",\n  \"frame_ms_max\": " << json_number(percentile(timer.wall_ms, 1.0))
+       << ",\n  \"first_frame_ms\": " << json_number(timer.first_ms)
+       << ",\n  \"viewer_cpu_ms_p50\": " << json_number(cpu50)
+       << ",\n  \"viewer_cpu_ms_p99\": " << json_number(cpu99)
        << ",\n  \"surface_vertices\": " << frame.rest.vertices.rows() << ",\n  \"tets\": " << mesh.tet_count()
        << ",\n  \"haptic_ticks\": " << s.timing.ticks_total
        << ",\n  \"haptic_ticks_missed\": " << s.timing.ticks_missed << ",\n  \"fem_solves\": " << s.solves
-       << ",\n  \"fem_solve_ms_mean\": " << s.solve_ms_mean << ",\n  \"camera_frames\": " << s.frames
-       << ",\n  \"duration_s\": " << s.duration << "\n}\n";
+       << ",\n  \"fem_solve_ms_mean\": " << json_number(s.solve_ms_mean) << ",\n  \"servo_cpu\": \""
+       << s.servo_cpu << "\",\n  \"servo_scheduling\": \"" << s.timing.scheduling
+       << "\",\n  \"camera_frames\": " << s.frames << ",\n  \"duration_s\": " << json_number(s.duration)
+       << "\n}\n";
   }
 }
 

@@ -27,9 +27,12 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "render/detail/png_capture.hpp"
 #include "render/detail/vtk_convert.hpp"
@@ -119,10 +122,25 @@ vtkSmartPointer<vtkActor> sphere_actor(double radius, double r, double g, double
   return actor;
 }
 
+// Every edge is used exactly twice, once in each direction (a closed, consistently wound surface).
+bool is_closed(const Eigen::MatrixX3i& t) {
+  if (t.rows() == 0) return false;
+  std::vector<std::pair<int, int>> half;
+  half.reserve(static_cast<std::size_t>(3 * t.rows()));
+  for (Eigen::Index f = 0; f < t.rows(); ++f)
+    for (int k = 0; k < 3; ++k) half.emplace_back(t(f, k), t(f, (k + 1) % 3));
+  std::sort(half.begin(), half.end());
+  if (std::adjacent_find(half.begin(), half.end()) != half.end()) return false;  // an edge used twice one way
+  for (const auto& [a, b] : half)
+    if (!std::binary_search(half.begin(), half.end(), std::make_pair(b, a))) return false;
+  return true;
+}
+
 }  // namespace
 
 struct Viewer::Impl {
   ViewerOptions opt;
+  bool closed = false;
   Eigen::Index vertices = 0;
   double lo = 0, hi = 0;
   bool auto_range = true;
@@ -194,6 +212,11 @@ struct Viewer::Impl {
     surface_mapper->ScalarVisibilityOn();
     surface_actor->SetMapper(surface_mapper);
     surface_actor->GetProperty()->SetInterpolationToFlat();
+    // A closed surface (every edge shared by two triangles, wound outwards) hides its back faces
+    // behind its front ones: culling them halves what the rasteriser (llvmpipe under Xvfb) fills.
+    // An open one (a top face alone) stays visible from both sides.
+    closed = is_closed(s.triangles);
+    surface_actor->GetProperty()->SetBackfaceCulling(closed ? 1 : 0);
     renderer->AddActor(surface_actor);
     bar->SetLookupTable(lut);
     bar->SetTitle(o.colour_by == ColourBy::displacement ? "|u| (mm)" : "von Mises (MPa)");
@@ -400,7 +423,22 @@ void Viewer::set_path(const Eigen::MatrixX3d& p) {
 bool Viewer::force_warning() const { return impl_->warning; }
 
 void Viewer::render() {
-  impl_->window->Render();
+  Impl& m = *impl_;
+  if (!m.rendered) {
+    // The first frame draws every actor once, so the shaders of those that appear later (the
+    // arrow on contact, the warning, the path) are compiled now: with llvmpipe a compile costs
+    // ~100 ms of CPU, which would otherwise land on a frame mid-session.
+    std::vector<std::pair<vtkProp*, int>> shown;
+    for (vtkProp* p : {static_cast<vtkProp*>(m.tip), static_cast<vtkProp*>(m.proxy),
+                       static_cast<vtkProp*>(m.shaft_actor), static_cast<vtkProp*>(m.arrow),
+                       static_cast<vtkProp*>(m.alarm), static_cast<vtkProp*>(m.dot_actor)}) {
+      shown.emplace_back(p, p->GetVisibility());
+      p->VisibilityOn();
+    }
+    m.window->Render();
+    for (const auto& [p, v] : shown) p->SetVisibility(v);
+  }
+  m.window->Render();
   impl_->window->WaitForCompletion();  // glFinish: a frame's time includes the GPU's work
   impl_->rendered = true;
 }
