@@ -1,6 +1,7 @@
 // The view, replay and report commands end to end (off screen, under xvfb-run).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -84,28 +85,45 @@ TEST(RenderCli, RecordReplayReportRoundTrip) {
   const fs::path s1 = dir / "deep", s2 = dir / "gentle";
   auto r = run_beatsim("view" + kCoarse +
                        "--offscreen --width 320 --height 240 --duration 1.5 --fps 10 --device scripted:'" +
-                       press_file(dir, "deep", 6).string() + "' --record '" + s1.string() + "'");
+                       press_file(dir, "deep", 6).string() + "' --record '" + s1.string() + "' --summary '" +
+                       s1.string() + ".json'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_beatsim("view" + kCoarse +
                   "--offscreen --width 320 --height 240 --duration 1.5 --fps 10 --device scripted:'" +
                   press_file(dir, "gentle", 0.5).string() + "' --record '" + s2.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
 
-  // The servo loop's own log: ~1 kHz samples over 1.5 s.
+  // The servo loop's own log: one sample per servo tick (the count the session summary reports),
+  // 1 ms apart.
   const SessionLog log = read_session_log(s1);
-  EXPECT_GT(log.samples.size(), 1300u);
-  EXPECT_LT(log.samples.size(), 1600u);
-  // The surface series: ~10 fps with increasing true times, the FEM's displacement on every frame,
-  // larger under the deep press than under the gentle one at the end.
-  auto max_u_last = [](const fs::path& s) {
+  const std::string js = test::slurp(s1.string() + ".json");
+  const auto at = js.find("\"haptic_ticks\": ");
+  ASSERT_NE(at, std::string::npos) << js;
+  EXPECT_EQ(log.samples.size(), std::stoul(js.substr(at + 16)));
+  EXPECT_GT(log.samples.size(), 500u);
+  std::vector<double> dt;
+  for (size_t i = 1; i < log.samples.size(); ++i) dt.push_back(log.samples[i].t - log.samples[i - 1].t);
+  std::nth_element(dt.begin(), dt.begin() + static_cast<long>(dt.size() / 2), dt.end());
+  EXPECT_NEAR(dt[dt.size() / 2], 1e-3, 1e-5);
+  // The surface series: ~10 fps with increasing true times; the FEM surface pressed down further
+  // by the deep press than by the gentle one (lowest point over the session: both see the beat's
+  // trough, the deep one adds the dent of a force > 1 N).
+  auto lowest = [](const fs::path& s) {
     const auto steps = read_pvd(s / "surface.pvd");
     EXPECT_GE(steps.size(), 10u);
     EXPECT_LE(steps.size(), 16u);
-    for (size_t i = 1; i < steps.size(); ++i) EXPECT_GT(steps[i].first, steps[i - 1].first);
-    const PolyFrame f = read_vtp(steps.back().second, "displacement");
-    return f.values.rowwise().norm().maxCoeff();
+    double z = 1e9;
+    for (size_t i = 0; i < steps.size(); ++i) {
+      if (i > 0) {
+        EXPECT_GT(steps[i].first, steps[i - 1].first);
+      }
+      const PolyFrame f = read_vtp(steps[i].second, "displacement");
+      EXPECT_EQ(f.values.cols(), 3);
+      z = std::min(z, f.points.col(2).minCoeff());
+    }
+    return z;
   };
-  EXPECT_GT(max_u_last(s1), max_u_last(s2));
+  EXPECT_LT(lowest(s1), lowest(s2) - 0.2);
   // The membrane's 31 dots with their validity; those under the stylus are lost.
   const auto dot_steps = read_pvd(s1 / "dots.pvd");
   ASSERT_GE(dot_steps.size(), 10u);
