@@ -9,6 +9,7 @@
 // GL driver's), the viewer thread's own CPU, and the servo loop's measured rate and misses.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 #include "haptic/latest_value.hpp"
 #include "haptic/pipeline.hpp"
@@ -113,7 +115,14 @@ void frame_loop(benchmark::State& state, bool servo_thread, bool update = true) 
   const auto start = std::chrono::steady_clock::now();
   const std::uint64_t ticks_at_start = servo ? servo->loop.ticks() : 0;
   const double cpu0 = seconds(CLOCK_PROCESS_CPUTIME_ID), own0 = seconds(CLOCK_THREAD_CPUTIME_ID);
+  std::vector<double> frame_ms;
+  frame_ms.reserve(1 << 16);
+  auto last = std::chrono::steady_clock::now();
   for (auto _ : state) {
+    const auto now = std::chrono::steady_clock::now();
+    if (frame_ms.size() < frame_ms.capacity() && now != last)
+      frame_ms.push_back(std::chrono::duration<double, std::milli>(now - last).count());
+    last = now;
     if (!update) {
       viewer.render();
       continue;
@@ -143,6 +152,12 @@ void frame_loop(benchmark::State& state, bool servo_thread, bool update = true) 
     const haptic::TimingStats st = servo->loop.stats();
     state.counters["haptic_ticks_missed"] = static_cast<double>(st.ticks_missed);
     state.counters["haptic_within_0.2ms"] = st.within_fraction;
+  }
+  if (frame_ms.size() > 2) {  // frame-to-frame wall time, first interval (the warm-up's end) dropped
+    frame_ms.erase(frame_ms.begin());
+    std::sort(frame_ms.begin(), frame_ms.end());
+    state.counters["frame_ms_p50"] = frame_ms[frame_ms.size() / 2];
+    state.counters["frame_ms_p99"] = frame_ms[std::min(frame_ms.size() - 1, frame_ms.size() * 99 / 100)];
   }
   state.counters["tets"] = p.mesh.tet_count();
   state.counters["triangles"] = static_cast<double>(p.surface.triangles.rows());
