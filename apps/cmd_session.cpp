@@ -5,12 +5,15 @@
 
 #include "apps/command.hpp"
 #include "apps/fem_stage.hpp"
+#include "apps/vision_stage.hpp"
 #include "fem/roark.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/session.hpp"
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
+#include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
+#include "vision/rig.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -27,6 +30,12 @@ struct SessionArgs {
   std::string model = "fem";
   int contact_nodes = 6;
   double spin_us = 50;
+  std::string vision = "twin";
+  std::string left, right, stereo_video, rig;
+  int twin_frames = 25;
+  double beat_amplitude = 1.5;
+  int supersample = 2;
+  bool no_pin = false;
 };
 
 void run(const SessionArgs& args) {
@@ -50,7 +59,31 @@ void run(const SessionArgs& args) {
   const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
                          scene.membrane.thickness};
   std::unique_ptr<haptic::ModelStage> stage;
-  if (args.model == "fem") {
+  std::unique_ptr<haptic::FrameSource> frames;
+  if (args.vision == "twin" || args.vision == "recorded") {
+    if (args.model != "fem")
+      throw std::invalid_argument("--model '" + args.model +
+                                  "': vision drives the fem model only (use --vision "
+                                  "scripted for the synthetic stand-in)");
+    const std::string rig_file = args.rig.empty() ? scene.rig.string() : args.rig;
+    if (rig_file.empty()) throw std::invalid_argument("--rig: no rig file given and the scene names none");
+    const vision::StereoRig rig = vision::read_rig(rig_file);
+    StereoLoop loop = args.vision == "twin"
+                          ? render_beating_membrane(scene, rig, args.twin_frames, scene.rates.camera,
+                                                    args.beat_amplitude, args.supersample, &std::cerr)
+                          : read_recorded_frames(args.left, args.right, args.stereo_video, rig, &std::cerr);
+    std::cerr << "session: meshing the membrane and precomputing the vision-driven FEM (superposition)...\n";
+    const mesh::TetMesh tets = mesh::make_mesh(scene);
+    const std::vector<int>& dots = tets.set("dots");
+    if (dots.size() != scene.membrane.dots.size())
+      throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
+    frames = std::make_unique<DotTrackedFrames>(rig, scene.membrane.dots, std::move(loop));
+    stage =
+        std::make_unique<FemVisionStage>(tets, scene.material, tets.set("clamp"), dots, args.contact_nodes,
+                                         "membrane, clamp held, " + std::to_string(dots.size()) + " dots");
+  } else if (args.vision != "scripted") {
+    throw std::invalid_argument("--vision '" + args.vision + "': expected twin, recorded or scripted");
+  } else if (args.model == "fem") {
     std::cerr << "session: meshing and factorising the membrane...\n";
     stage = std::make_unique<FemMembraneStage>(scene, haptic::beating_rim(scene.membrane.radius),
                                                args.contact_nodes);
@@ -72,6 +105,7 @@ void run(const SessionArgs& args) {
   cfg.servo.realtime = !args.no_realtime;
   cfg.servo.spin_time = args.spin_us * 1e-6;
   cfg.servo.log_capacity = 1 << 15;
+  cfg.pin_cpus = !args.no_pin;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
   cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
   cfg.log = args.log;
@@ -84,12 +118,16 @@ void run(const SessionArgs& args) {
     if (!(cfg.dropout_length > 0))
       throw std::invalid_argument("--vision-dropout '" + args.dropout + "': LENGTH must be > 0");
   }
-  std::cerr << "session: " << device->name() << ", model: " << model.name()
-            << "; vision stand-in (twin/vision not merged): frames at " << cfg.camera_rate
-            << " Hz, boundary motion scripted\n";
-  const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr);
+  std::cerr << "session: " << device->name() << ", model: " << model.name() << "; vision: "
+            << (frames ? frames->name() : "scripted motion (no tracking): the clamp moves by a scripted beat")
+            << ", " << cfg.camera_rate << " Hz\n";
+  const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr, frames.get());
   if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
   const auto& t = s.timing;
+  std::cout << "model refresh " << s.solve_ms_mean << " ms mean, " << s.solve_ms_max << " ms max; tracking "
+            << s.track_ms_mean << " ms mean, " << s.track_ms_max << " ms max; " << s.frames << " frames ("
+            << s.frames_invalid << " flagged, " << s.frames_skipped << " skipped), " << s.models_rejected
+            << " models rejected\n";
   if (s.solve_ms_mean > 1e3 / cfg.fem_rate)
     std::cerr << "session: warning: model refreshes took " << s.solve_ms_mean
               << " ms on average, longer than the " << 1e3 / cfg.fem_rate
@@ -100,7 +138,8 @@ void run(const SessionArgs& args) {
             << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
             << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "
             << t.force_max_N << " N, " << s.solves << " solves (" << s.solve_ms_mean << " ms mean), "
-            << t.scheduling << "\n";
+            << t.scheduling << ", servo on " << s.servo_cpu << "\n";
+  if (t.ticks_late > 0 || t.ticks_missed > 0) std::cout << "late/missed: " << s.missed_reason << "\n";
 }
 
 const Command command(60, [](CLI::App& root) {
@@ -112,15 +151,20 @@ const Command command(60, [](CLI::App& root) {
       "contact nodes), haptics at the scene's haptic rate with SCHED_FIFO when permitted. Writes a\n"
       "per-tick CSV (time, stylus, proxy, contact, force N, model age s, timing) and a JSON summary\n"
       "(ticks_total, ticks_late: > 0.2 ms off deadline, ticks_missed: period > 2 ms, compute_us_p50,\n"
-      "compute_us_p999, force_max_N). The model is fem's FemModel of the scene (or a fast stand-in);\n"
-      "until the vision/twin branches are merged, frames are stamped by a stand-in and the clamp\n"
-      "moves by a scripted beat (1.2 Hz, 1.5 mm lift, 1 mm tilt).\n"
+      "compute_us_p999, force_max_N).\n"
+      "Vision (--vision): twin (default): the digital twin pre-renders one beat of the membrane bulging\n"
+      "(--twin-frames at the camera rate, ~0.1 s per pair, progress on stderr), then the real dot tracker +\n"
+      "triangulation runs on it at the camera rate; recorded: the same tracker on --left/--right or\n"
+      "--stereo-video frames (as `beatsim track` reads them), looped; the tracked dots drive the FEM as\n"
+      "Dirichlet conditions (superposition), flagged frames keep the last good model. scripted: no\n"
+      "tracking, the clamp moves by a scripted beat (1.2 Hz, 1.5 mm lift, 1 mm tilt), with --model fem\n"
+      "(FemModel) or synthetic (a fast stand-in).\n"
       "Devices: phantom-sim (simulated PHANToM 1.5A, a hand pressing and sliding every 4 s) or\n"
       "scripted:FILE (CSV t_s,x_mm,y_mm,z_mm).\n"
-      "The default 3 mm tet10 membrane (18k nodes) refreshes in about 0.25 s here, slower than the\n"
-      "200 ms watchdog, so no force is rendered; an 8 mm mesh refreshes in about 14 ms.\n"
-      "Example: beatsim session --scene membrane --set mesh.edge_length=8 --device phantom-sim "
-      "--duration 60 --log ticks.csv --summary summary.json");
+      "The local stiffness is cached per contact-node set, so a refresh is one solve once the sets\n"
+      "around the stylus were seen. The servo thread is pinned to its own CPU (--no-pin: not).\n"
+      "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
+      "--summary summary.json");
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
   cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
@@ -133,6 +177,19 @@ const Command command(60, [](CLI::App& root) {
                   "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
                   "watchdog; the last good model stays in force)");
   cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
+  cmd->add_flag("--no-pin", args->no_pin, "Do not pin the servo thread to its own CPU");
+  cmd->add_option("--vision", args->vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
+      ->capture_default_str();
+  cmd->add_option("--left", args->left, "Recorded left images: printf pattern, glob or video");
+  cmd->add_option("--right", args->right, "Recorded right images, the same way");
+  cmd->add_option("--stereo-video", args->stereo_video, "One side-by-side stereo video (left | right)");
+  cmd->add_option("--rig", args->rig, "Rig file (default: the scene's rig)");
+  cmd->add_option("--twin-frames", args->twin_frames, "Twin: frames per beat (beat = camera rate / frames)")
+      ->capture_default_str();
+  cmd->add_option("--beat-amplitude", args->beat_amplitude, "Twin: peak bulge of the membrane, mm")
+      ->capture_default_str();
+  cmd->add_option("--supersample", args->supersample, "Twin: anti-aliasing samples per pixel side")
+      ->capture_default_str();
   cmd->add_option("--model", args->model,
                   "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
                   "membrane (fast stand-in)")

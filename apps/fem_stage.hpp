@@ -1,13 +1,19 @@
 // apps/fem_stage.hpp
 // Wires fem into a session as its model stage (haptic knows fem's LocalModel only, so the wiring
-// lives here): the membrane's tet mesh, FemModel clamped at the side wall, the top face as the
-// haptic surface, and per refresh: the clamp moved by the scripted boundary motion, the haptic
-// contact force distributed over its face's nodes by the barycentric weights, one CHOLMOD solve,
-// and fem::make_local_model for the contact nodes. Header-only so that tests can drive the very
-// same stage.
+// lives here). Two stages share the top face as the haptic surface and the contact-node choice:
+// - FemMembraneStage (scripted motion): FemModel clamped at the side wall; per refresh the clamp is
+//   moved by the scripted boundary motion, the haptic contact force is distributed over its face's
+//   nodes by the barycentric weights, one CHOLMOD solve.
+// - FemVisionStage (vision): fem::VisionDrivenSolver with the tracked nodes as Dirichlet conditions
+//   (their measured displacements, superposition) and the base/clamp held; flagged frames keep the
+//   last good model.
+// Then the Norton-equivalent LocalModel of the contact nodes. Its stiffness K*_cc depends only on
+// the contact set (linear model, fixed constraints), so it is cached per set (LocalModelCache) and
+// a refresh only fills u_c0 and f_c0. Header-only so that tests can drive the very same stages.
 #pragma once
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -15,6 +21,7 @@
 #include "fem/condensation.hpp"
 #include "fem/constraints.hpp"
 #include "fem/model.hpp"
+#include "fem/vision_driven.hpp"
 #include "haptic/model_stage.hpp"
 #include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
@@ -22,6 +29,106 @@
 #include "mesh/surface.hpp"
 
 namespace beatsim::app {
+
+// The top face of a tet mesh (node set "top"), split through the mid-edge nodes of quadratic
+// faces so every top node is a surface vertex, as the haptic surface.
+inline haptic::Surface top_surface(const mesh::TetMesh& m, const std::string& set = "top") {
+  const mesh::Surface boundary = mesh::boundary_surface(m, true);
+  std::vector<char> top(static_cast<std::size_t>(m.node_count()), 0);
+  for (int n : m.set(set)) top[static_cast<std::size_t>(n)] = 1;
+  std::vector<int> vertex_of(static_cast<std::size_t>(m.node_count()), -1);
+  std::vector<Eigen::Vector3d> P;
+  std::vector<Eigen::Vector3i> F;
+  std::vector<int> ids;
+  for (auto fh : boundary.mesh.faces()) {
+    Eigen::Vector3i f;
+    int k = 0;
+    bool on_top = true;
+    for (auto vh : boundary.mesh.fv_range(fh)) {
+      const int node = boundary.node_ids[static_cast<std::size_t>(vh.idx())];
+      on_top = on_top && top[static_cast<std::size_t>(node)];
+      f[k++] = node;
+    }
+    if (!on_top) continue;
+    for (int a = 0; a < 3; ++a) {
+      int& v = vertex_of[static_cast<std::size_t>(f[a])];
+      if (v < 0) {
+        v = static_cast<int>(P.size());
+        P.push_back(m.nodes.row(f[a]).transpose());
+        ids.push_back(f[a]);
+      }
+      f[a] = v;
+    }
+    F.push_back(f);
+  }
+  if (F.empty())
+    throw std::invalid_argument("session: the mesh has no '" + set + "' face for the haptic surface");
+  return haptic::make_surface(P, F, ids);
+}
+
+// The contact nodes: the free corners of the contact face, then the free surface vertices nearest
+// the point (positions: the deformed surface).
+inline std::vector<int> choose_contact_nodes(const fem::FemModel& model, const haptic::Surface& surface,
+                                             const std::vector<Eigen::Vector3d>& positions,
+                                             const Eigen::Vector3d& point, int face, int count) {
+  std::vector<int> c;
+  if (face >= 0)
+    for (int a = 0; a < 3; ++a) {
+      const int node =
+          surface.node_ids[static_cast<std::size_t>(surface.triangles[static_cast<std::size_t>(face)][a])];
+      if (model.constrained_index(node) < 0) c.push_back(node);
+    }
+  std::vector<std::pair<double, int>> near;
+  for (int v = 0; v < surface.vertex_count(); ++v) {
+    const int node = surface.node_ids[static_cast<std::size_t>(v)];
+    if (model.constrained_index(node) >= 0) continue;
+    near.emplace_back((positions[static_cast<std::size_t>(v)] - point).squaredNorm(), node);
+  }
+  const auto want = static_cast<std::size_t>(count);
+  std::partial_sort(near.begin(), near.begin() + static_cast<std::ptrdiff_t>(std::min(near.size(), want + 3)),
+                    near.end());
+  for (const auto& [d, node] : near) {
+    if (c.size() >= want) break;
+    if (std::find(c.begin(), c.end(), node) == c.end()) c.push_back(node);
+  }
+  return c;
+}
+
+// K*_cc per contact set: fem::make_local_model's compliance costs 3|c| sparse solves, but for the
+// linear model with fixed constraints it depends on the set alone, so it is computed once per set
+// and a refresh only fills u_c0, f_c0 (exactly what make_local_model would give).
+class LocalModelCache {
+ public:
+  explicit LocalModelCache(std::size_t capacity = 256) : capacity_(capacity) {}
+  fem::LocalModel make(const fem::FemModel& model, const fem::FemState& state,
+                       const std::vector<int>& contact, const Eigen::VectorXd& f, double time) {
+    auto it = cache_.find(contact);
+    if (it == cache_.end()) {
+      ++misses_;
+      if (cache_.size() >= capacity_) cache_.clear();  // sets far from the stylus are not needed again
+      it = cache_.emplace(contact, fem::make_local_model(model, state, contact, f, time)).first;
+    } else {
+      ++hits_;
+    }
+    fem::LocalModel lm = it->second;
+    for (int k = 0; k < lm.count; ++k) {
+      const int node = contact[static_cast<std::size_t>(k)];
+      lm.u0.segment<3>(3 * k) = state.u.segment<3>(3 * node);
+      lm.f0.segment<3>(3 * k) =
+          f.size() != 0 ? Eigen::Vector3d(f.segment<3>(3 * node)) : Eigen::Vector3d::Zero();
+    }
+    lm.time = time;
+    lm.sequence = state.sequence;
+    return lm;
+  }
+  std::uint64_t hits() const { return hits_; }
+  std::uint64_t misses() const { return misses_; }
+
+ private:
+  std::size_t capacity_;
+  std::map<std::vector<int>, fem::LocalModel> cache_;
+  std::uint64_t hits_ = 0, misses_ = 0;
+};
 
 class FemMembraneStage final : public haptic::ModelStage {
  public:
@@ -35,38 +142,7 @@ class FemMembraneStage final : public haptic::ModelStage {
         contact_nodes_(contact_nodes) {
     if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
       throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
-    const mesh::TetMesh& m = model_.mesh();
-    // The top face, split through the mid-edge nodes of quadratic faces so every top node is a
-    // surface vertex.
-    const mesh::Surface boundary = mesh::boundary_surface(m, true);
-    std::vector<char> top(static_cast<std::size_t>(m.node_count()), 0);
-    for (int n : m.set("top")) top[n] = 1;
-    std::vector<int> vertex_of(static_cast<std::size_t>(m.node_count()), -1);
-    std::vector<Eigen::Vector3d> P;
-    std::vector<Eigen::Vector3i> F;
-    std::vector<int> ids;
-    for (auto fh : boundary.mesh.faces()) {
-      Eigen::Vector3i f;
-      int k = 0;
-      bool on_top = true;
-      for (auto vh : boundary.mesh.fv_range(fh)) {
-        const int node = boundary.node_ids[static_cast<std::size_t>(vh.idx())];
-        on_top = on_top && top[node];
-        f[k++] = node;
-      }
-      if (!on_top) continue;
-      for (int a = 0; a < 3; ++a) {
-        int& v = vertex_of[f[a]];
-        if (v < 0) {
-          v = static_cast<int>(P.size());
-          P.push_back(m.nodes.row(f[a]).transpose());
-          ids.push_back(f[a]);
-        }
-        f[a] = v;
-      }
-      F.push_back(f);
-    }
-    surface_ = haptic::make_surface(P, F, ids);
+    surface_ = top_surface(model_.mesh());
     const auto& con = model_.constrained_nodes();
     u_con_.resize(3 * static_cast<Eigen::Index>(con.size()));
     loads_ = Eigen::VectorXd::Zero(model_.dof_count());
@@ -100,8 +176,8 @@ class FemMembraneStage final : public haptic::ModelStage {
     for (int v = 0; v < surface_.vertex_count(); ++v) positions_[v] = deformed(v);
     haptic::set_positions(out.surface, positions_);
     if (face < 0) face = haptic::closest_point(out.surface, point, 1e9).triangle;
-    contact_ = contact_set(point, face);
-    out.local = fem::make_local_model(model_, state_, contact_, loads_, t);
+    contact_ = choose_contact_nodes(model_, surface_, positions_, point, face, contact_nodes_);
+    out.local = cache_.make(model_, state_, contact_, loads_, t);
     out.local.sequence = sequence;
     out.time = t;
   }
@@ -117,6 +193,7 @@ class FemMembraneStage final : public haptic::ModelStage {
   const Eigen::VectorXd& loads() const { return loads_; }
   const Eigen::VectorXd& clamp_values() const { return u_con_; }
   const std::vector<int>& contact() const { return contact_; }
+  const LocalModelCache& cache() const { return cache_; }
 
  private:
   Eigen::Vector3d deformed(int v) const {
@@ -124,31 +201,6 @@ class FemMembraneStage final : public haptic::ModelStage {
     if (state_.u.size() == 0) return surface_.positions[v];
     return surface_.positions[v] + state_.u.segment<3>(3 * node);
   }
-  // The free corners of the contact face, then the free surface vertices nearest the point.
-  std::vector<int> contact_set(const Eigen::Vector3d& point, int face) const {
-    std::vector<int> c;
-    if (face >= 0)
-      for (int a = 0; a < 3; ++a) {
-        const int node = surface_.node_ids[surface_.triangles[face][a]];
-        if (model_.constrained_index(node) < 0) c.push_back(node);
-      }
-    std::vector<std::pair<double, int>> near;
-    for (int v = 0; v < surface_.vertex_count(); ++v) {
-      const int node = surface_.node_ids[v];
-      if (model_.constrained_index(node) >= 0) continue;
-      near.emplace_back((positions_[v] - point).squaredNorm(), node);
-    }
-    const auto want = static_cast<std::size_t>(contact_nodes_);
-    std::partial_sort(near.begin(),
-                      near.begin() + static_cast<std::ptrdiff_t>(std::min(near.size(), want + 3)),
-                      near.end());
-    for (const auto& [d, node] : near) {
-      if (c.size() >= want) break;
-      if (std::find(c.begin(), c.end(), node) == c.end()) c.push_back(node);
-    }
-    return c;
-  }
-
   fem::FemModel model_;
   haptic::RimMotion rim_;
   int contact_nodes_;
@@ -157,6 +209,104 @@ class FemMembraneStage final : public haptic::ModelStage {
   fem::FemState state_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<int> contact_;
+  LocalModelCache cache_;
+};
+
+// The vision-driven stage: each tracked frame's measured displacements (point - its position in
+// the first frame) are Dirichlet conditions on the tracked nodes, `held` is clamped, one
+// superposition solve gives the field, and the local model of the contact nodes is built on that
+// state. The stylus load is not fed back here: the tracked shape is measured, and the renderer
+// adds the stylus's own indentation through the local compliance (f_c0 = 0).
+class FemVisionStage final : public haptic::ModelStage {
+ public:
+  FemVisionStage(const mesh::TetMesh& tets, const mesh::Material& material, const std::vector<int>& held,
+                 std::vector<int> tracked, int contact_nodes, std::string what,
+                 const std::string& surface_set = "top")
+      : driven_(tets, material, held, tracked),
+        tracked_(std::move(tracked)),
+        contact_nodes_(contact_nodes),
+        what_(std::move(what)) {
+    if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
+      throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
+    surface_ = top_surface(driven_.model().mesh(), surface_set);
+    d_.resize(static_cast<Eigen::Index>(tracked_.size()), 3);
+  }
+
+  void refresh(double, const haptic::ContactFeedback&, std::uint64_t, haptic::ContactModel&) override {
+    throw std::logic_error("FemVisionStage is driven by tracked frames (update), not by time");
+  }
+
+  bool update(const haptic::TrackedFrame& frame, const haptic::ContactFeedback& fb, std::uint64_t sequence,
+              haptic::ContactModel& out) override {
+    if (frame.points.size() != tracked_.size() || frame.point_valid.size() != tracked_.size())
+      throw std::runtime_error("session: a tracked frame has " + std::to_string(frame.points.size()) +
+                               " points, the FEM tracks " + std::to_string(tracked_.size()) + " nodes");
+    const mesh::TetMesh& m = driven_.model().mesh();
+    if (rest_.empty()) {  // the first frame is the reference shape (as in the experiments)
+      rest_.resize(tracked_.size());
+      for (std::size_t k = 0; k < tracked_.size(); ++k)
+        rest_[k] =
+            frame.point_valid[k] ? frame.points[k] : Eigen::Vector3d(m.nodes.row(tracked_[k]).transpose());
+    }
+    for (std::size_t k = 0; k < tracked_.size(); ++k)
+      d_.row(static_cast<Eigen::Index>(k)) = (frame.points[k] - rest_[k]).transpose();
+    const fem::VisionFrame& vf = driven_.frame(d_, frame.point_valid);
+    if (!vf.ok) {
+      ++flagged_;
+      return false;
+    }
+    const fem::FemState& st = driven_.state();
+    positions_.resize(surface_.positions.size());
+    for (int v = 0; v < surface_.vertex_count(); ++v)
+      positions_[static_cast<std::size_t>(v)] =
+          surface_.positions[static_cast<std::size_t>(v)] +
+          st.u.segment<3>(3 * surface_.node_ids[static_cast<std::size_t>(v)]);
+    if (out.surface.positions.size() != surface_.positions.size()) out.surface = surface_;
+    haptic::set_positions(out.surface, positions_);
+    const bool touching =
+        fb.contact && fb.triangle >= 0 && fb.triangle < surface_.triangle_count() && fb.bary.allFinite();
+    Eigen::Vector3d point = fb.stylus.allFinite() ? fb.stylus : Eigen::Vector3d::Zero();
+    int face = touching ? fb.triangle : -1;
+    if (touching) {
+      point.setZero();
+      for (int a = 0; a < 3; ++a)
+        point += fb.bary[a] *
+                 positions_[static_cast<std::size_t>(surface_.triangles[static_cast<std::size_t>(face)][a])];
+    } else {
+      face = haptic::closest_point(out.surface, point, 1e9).triangle;
+    }
+    contact_ = choose_contact_nodes(driven_.model(), surface_, positions_, point, face, contact_nodes_);
+    out.local = cache_.make(driven_.model(), st, contact_, Eigen::VectorXd(), frame.time);
+    out.local.sequence = sequence;
+    out.time = frame.time;
+    return true;
+  }
+
+  std::string name() const override {
+    const mesh::TetMesh& m = driven_.model().mesh();
+    return "fem driven by vision (" + what_ + "; " + std::to_string(m.node_count()) + " nodes, order " +
+           std::to_string(m.order()) + ", " + std::to_string(tracked_.size()) +
+           " tracked nodes as Dirichlet " +
+           (driven_.uses_superposition() ? "by superposition" : "by sparse solve") + ")";
+  }
+  const fem::VisionDrivenSolver& solver() const { return driven_; }
+  const haptic::Surface& surface() const { return surface_; }
+  const std::vector<int>& contact() const { return contact_; }
+  const std::vector<int>& tracked() const { return tracked_; }
+  const LocalModelCache& cache() const { return cache_; }
+  std::uint64_t flagged() const { return flagged_; }
+
+ private:
+  fem::VisionDrivenSolver driven_;
+  std::vector<int> tracked_;
+  int contact_nodes_;
+  std::string what_;
+  haptic::Surface surface_;
+  std::vector<Eigen::Vector3d> rest_, positions_;
+  Eigen::MatrixX3d d_;
+  std::vector<int> contact_;
+  LocalModelCache cache_;
+  std::uint64_t flagged_ = 0;
 };
 
 }  // namespace beatsim::app

@@ -19,10 +19,13 @@ class ModelStage {
   virtual void refresh(double t, const ContactFeedback& contact, std::uint64_t sequence,
                        ContactModel& out) = 0;
   // A refresh for a tracked frame (only called for valid frames). Stages driven by vision use the
-  // frame's points as boundary conditions; the default uses the time stamp only.
-  virtual void update(const TrackedFrame& frame, const ContactFeedback& contact, std::uint64_t sequence,
+  // frame's points as boundary conditions; the default uses the time stamp only. Returns false
+  // when the stage rejects the frame (e.g. the FEM flags an absurd jump): out is then not
+  // published and the last good model stays in force.
+  virtual bool update(const TrackedFrame& frame, const ContactFeedback& contact, std::uint64_t sequence,
                       ContactModel& out) {
     refresh(frame.time, contact, sequence, out);
+    return true;
   }
   virtual std::string name() const = 0;
 };

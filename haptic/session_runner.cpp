@@ -220,8 +220,8 @@ void SessionRunner::start() {
   frame0.time = 0;
   frame0.sequence = 0;
   if (!frame0.valid) throw std::runtime_error("session: the first tracked frame is flagged invalid");
-  s.model.update(frame0, ContactFeedback{}, 1, s.first);
-  if (!s.gate.admit(true, s.first)) throw std::runtime_error("session: the first model is not valid");
+  if (!s.model.update(frame0, ContactFeedback{}, 1, s.first) || !s.gate.admit(true, s.first))
+    throw std::runtime_error("session: the first model is not valid");
   s.models = std::make_unique<LatestValue<ContactModel>>(s.first);
   s.models->publish(s.first);
   s.frames = std::make_unique<LatestValue<TrackedFrame>>(frame0);
@@ -332,8 +332,8 @@ void SessionRunner::start() {
         s.feedback.take();
         const double t0 = monotonic_seconds();
         ContactModel& back = s.models->back();
-        if (f.valid) s.model.update(f, s.feedback.current(), seq, back);
-        if (s.gate.admit(f.valid, back)) {  // an invalid frame leaves the last good model in force
+        const bool ok = f.valid && s.model.update(f, s.feedback.current(), seq, back);
+        if (s.gate.admit(ok, back)) {  // an invalid frame leaves the last good model in force
           ViewSurface& v = s.view_surface.back();
           v.positions = back.surface.positions;
           v.tracked = f.points;

@@ -16,7 +16,7 @@ using ::testing::HasSubstr;
 TEST(SessionCli, ShortRunWritesLogAndSummary) {
   const auto dir = scratch_dir("session_cli");
   const auto r =
-      run_beatsim("session --model synthetic --device phantom-sim --duration 1.5 --log '" +
+      run_beatsim("session --vision scripted --model synthetic --device phantom-sim --duration 1.5 --log '" +
                   (dir / "ticks.csv").string() + "' --summary '" + (dir / "summary.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.err, HasSubstr("session: "));
@@ -49,7 +49,7 @@ TEST(SessionCli, ScriptedDeviceFromCsv) {
   const auto dir = scratch_dir("session_cli_scripted");
   std::ofstream(dir / "path.csv") << "t_s,x_mm,y_mm,z_mm\n0,0,0,5\n0.5,0,0,-2\n1,0,0,5\n";
   const auto r =
-      run_beatsim("session --model synthetic --duration 1 --device 'scripted:" + (dir / "path.csv").string() +
+      run_beatsim("session --vision scripted --model synthetic --duration 1 --device 'scripted:" + (dir / "path.csv").string() +
                   "' --summary '" + (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(slurp(dir / "s.json"), HasSubstr("\"device\": \"scripted\""));
@@ -57,7 +57,7 @@ TEST(SessionCli, ScriptedDeviceFromCsv) {
 
 TEST(SessionCli, VisionDropOutTripsTheWatchdogAndKeepsTheLastGoodModel) {
   const auto dir = scratch_dir("session_cli_dropout");
-  const auto r = run_beatsim("session --model synthetic --duration 1.5 --vision-dropout 0.5:0.4 --summary '" +
+  const auto r = run_beatsim("session --vision scripted --model synthetic --duration 1.5 --vision-dropout 0.5:0.4 --summary '" +
                              (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string json = slurp(dir / "s.json");
@@ -78,10 +78,10 @@ TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   auto r = run_beatsim("session --device wand --duration 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--device"));
-  r = run_beatsim("session --model synthetic --duration -3");
+  r = run_beatsim("session --vision scripted --model synthetic --duration -3");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--duration"));
-  r = run_beatsim("session --model synthetic --device scripted:/nonexistent.csv --duration 1");
+  r = run_beatsim("session --vision scripted --model synthetic --device scripted:/nonexistent.csv --duration 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("nonexistent.csv"));
 }

@@ -1,0 +1,158 @@
+// apps/vision_stage.hpp
+// The vision stage of a session, wired here because haptic knows no vision: stereo frames (a loop
+// pre-rendered once by the digital twin, or recorded frames as `beatsim track` reads them) played
+// at the camera rate, each tracked by the real dot tracker (vision/dot_tracker.hpp: rectification,
+// blobs, scanline matching, triangulation) into a haptic::TrackedFrame. A frame with a lost dot
+// is still delivered with that dot invalid (the FEM holds it); a frame where the tracker sees too
+// few dots is flagged invalid (the last good model stays in force).
+#pragma once
+
+#include <cmath>
+#include <memory>
+#include <numbers>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "haptic/frame_source.hpp"
+#include "mesh/scene.hpp"
+#include "vision/dot_tracker.hpp"
+#include "vision/rectify.hpp"
+#include "vision/rig.hpp"
+#include "vision/sequence.hpp"
+#include "vision/twin.hpp"
+#include "vision/twin_membrane.hpp"
+
+namespace beatsim::app {
+
+struct StereoLoop {
+  std::vector<vision::StereoImages> frames;
+  std::string what;  // for the summary
+};
+
+// The beating membrane of the twin: the clamped disc bulges by the deflection shape of a clamped
+// circular plate under uniform pressure, w = A(t) (1 - r^2/a^2)^2 (Roark, table 11.2 case 10b),
+// with A(t) = amplitude (1 - cos(2 pi f t)) / 2 + harmonic; independent of the FEM that estimates
+// it. One beat is `frames` frames at the camera rate (f = rate / frames), so the loop is seamless.
+inline vision::DisplacementField beating_bulge(double radius, double amplitude, double t, double beat_hz) {
+  const double w = 2 * std::numbers::pi * beat_hz * t;
+  const double A = amplitude * (0.5 - 0.5 * std::cos(w) + 0.1 * std::sin(2 * w));
+  return [radius, A](double x, double y) {
+    const double q = 1 - (x * x + y * y) / (radius * radius);
+    return Eigen::Vector3d(0, 0, q > 0 ? A * q * q : 0.0);
+  };
+}
+
+inline StereoLoop render_beating_membrane(const mesh::Scene& scene, const vision::StereoRig& rig, int frames,
+                                          double camera_rate, double amplitude, int supersample,
+                                          std::ostream* progress) {
+  if (frames < 2 || frames > 2000) throw std::invalid_argument("--twin-frames: must lie in 2..2000");
+  if (!(std::isfinite(amplitude) && std::abs(amplitude) <= 10))
+    throw std::invalid_argument("--beat-amplitude: must lie in [-10, 10] mm");
+  vision::Imaging imaging;
+  imaging.supersample = supersample;
+  const vision::TwinRenderer renderer(rig, imaging);
+  const double beat_hz = camera_rate / frames;
+  StereoLoop loop;
+  loop.frames.reserve(static_cast<std::size_t>(frames));
+  for (int k = 0; k < frames; ++k) {
+    vision::TwinMembrane m;
+    m.radius = scene.membrane.radius;
+    m.dots = scene.membrane.dots;
+    m.displacement = beating_bulge(scene.membrane.radius, amplitude, k / camera_rate, beat_hz);
+    const auto seed = static_cast<std::uint64_t>(1000 + k);
+    loop.frames.push_back(renderer.render(vision::MembraneSurface(m), seed,
+                                          vision::jittered_lighting(0.03, seed),
+                                          vision::jittered_lighting(0.03, seed + 500)));
+    if (progress)
+      *progress << "\rsession: rendering the twin's beating membrane, frame " << k + 1 << " / " << frames
+                << std::flush;
+  }
+  if (progress) *progress << "\n";
+  char what[200];
+  std::snprintf(
+      what, sizeof what,
+      "twin: membrane bulging (1 - r^2/a^2)^2 by up to %.2f mm at %.2f Hz, a loop of %d pre-rendered "
+      "frames",
+      amplitude, beat_hz, frames);
+  loop.what = what;
+  return loop;
+}
+
+// Recorded frames (--left/--right patterns or videos, or one side-by-side video), read once.
+inline StereoLoop read_recorded_frames(const std::string& left, const std::string& right,
+                                       const std::string& stereo_video, const vision::StereoRig& rig,
+                                       std::ostream* progress) {
+  if (!stereo_video.empty() && (!left.empty() || !right.empty()))
+    throw std::invalid_argument("--stereo-video excludes --left/--right");
+  if (stereo_video.empty() && (left.empty() || right.empty()))
+    throw std::invalid_argument(
+        "--left and --right: give both image sequences (or videos), or --stereo-video");
+  vision::StereoSequence seq = stereo_video.empty() ? vision::StereoSequence::pair(left, right)
+                                                    : vision::StereoSequence::side_by_side(stereo_video);
+  StereoLoop loop;
+  cv::Mat l, r;
+  while (seq.next(l, r)) {
+    if (l.cols != rig.image_width || l.rows != rig.image_height)
+      throw vision::ImageError(seq.describe() + ": frame " + std::to_string(seq.frame()) + " is " +
+                               std::to_string(l.cols) + "x" + std::to_string(l.rows) + " px but the rig is " +
+                               std::to_string(rig.image_width) + "x" + std::to_string(rig.image_height));
+    loop.frames.push_back({l.clone(), r.clone()});
+    if (progress) *progress << "\rsession: reading recorded frames, " << loop.frames.size() << std::flush;
+  }
+  if (progress) *progress << "\n";
+  if (loop.frames.empty()) throw vision::ImageError(seq.describe() + ": no frames");
+  loop.what =
+      "recorded frames: " + seq.describe() + ", " + std::to_string(loop.frames.size()) + " frames looped";
+  return loop;
+}
+
+// The real dot tracker on the frames of a loop, frame k of the session = loop frame k mod N.
+class DotTrackedFrames final : public haptic::FrameSource {
+ public:
+  // min_valid: a frame with fewer valid dots is flagged invalid.
+  DotTrackedFrames(const vision::StereoRig& rig, std::vector<Eigen::Vector2d> layout, StereoLoop loop,
+                   bool dark_dots = true, int min_valid = 6)
+      : rig_(rig),
+        rect_(std::make_unique<vision::Rectifier>(rig_)),
+        loop_(std::move(loop)),
+        min_valid_(min_valid) {
+    if (loop_.frames.empty()) throw std::invalid_argument("session: no stereo frames to track");
+    vision::DotTrackerParams params;
+    if (dark_dots) params.track.blob.polarity = vision::Polarity::dark;
+    params.track.blob.max_area = 400;
+    tracker_ = std::make_unique<vision::DotTracker>(*rect_, std::move(layout), params);
+  }
+
+  void track(std::uint64_t k, double t, haptic::TrackedFrame& frame) override {
+    const vision::StereoImages& img = loop_.frames[static_cast<std::size_t>(k % loop_.frames.size())];
+    const vision::TrackedNodes& nodes = tracker_->track(img.left, img.right);
+    frame.time = t;
+    frame.sequence = k;
+    frame.points.resize(nodes.points.size());
+    frame.point_valid.resize(nodes.points.size());
+    int valid = 0;
+    for (std::size_t i = 0; i < nodes.points.size(); ++i) {
+      const vision::TrackedPoint& p = nodes.points[i];
+      const bool ok = p.valid && p.world.allFinite();
+      frame.points[i] = ok ? p.world : Eigen::Vector3d::Zero();
+      frame.point_valid[i] = ok ? 1 : 0;
+      valid += ok;
+    }
+    frame.valid = valid >= min_valid_;
+  }
+  std::string name() const override {
+    return "dot tracker + triangulation on " + loop_.what + ", at the camera rate";
+  }
+  std::size_t loop_length() const { return loop_.frames.size(); }
+
+ private:
+  vision::StereoRig rig_;
+  std::unique_ptr<vision::Rectifier> rect_;
+  StereoLoop loop_;
+  int min_valid_;
+  std::unique_ptr<vision::DotTracker> tracker_;
+};
+
+}  // namespace beatsim::app
