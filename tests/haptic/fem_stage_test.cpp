@@ -1,14 +1,23 @@
-// The session's fem stage (apps/fem_stage.hpp): at every refresh, with the clamp moved by the
-// scripted beat and the haptic contact load on its face, the local model's force equals a full
-// FEM re-solve with the contact nodes prescribed, to 1e-6 relative.
+// The session's fem stages (apps/fem_stage.hpp) and vision stage (apps/vision_stage.hpp): at every
+// refresh the local model's force equals a full FEM re-solve with the contact nodes prescribed, to
+// 1e-6 relative (scripted clamp motion, and tracked dots as Dirichlet conditions); the dot tracker
+// on the twin's beating membrane recovers the truth; frames the tracker flags keep the last good
+// model in a real session.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
 
 #include "apps/fem_stage.hpp"
+#include "apps/vision_stage.hpp"
 #include "fem/constraints.hpp"
 #include "fem/model.hpp"
 #include "haptic/contact_model.hpp"
+#include "haptic/input_device.hpp"
+#include "haptic/session_runner.hpp"
+#include "mesh/make_mesh.hpp"
+#include "vision/rig.hpp"
 
 namespace beatsim::haptic {
 namespace {
@@ -58,6 +67,171 @@ TEST(FemStage, LocalModelEqualsAFullResolveAtEveryRefresh) {
   std::printf("fem local model vs full re-solve: worst relative error %.3g (%d nodes)\n", worst,
               m.node_count());
   EXPECT_LT(worst, 1e-6);
+}
+
+TEST(FemStage, CachedStiffnessIsTheStiffnessOfAFreshLocalModel) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
+  ContactFeedback fb;
+  fb.stylus = {6, 4, 1};
+  ContactModel out;
+  for (int k = 0; k < 3; ++k) stage.refresh(0.1 + k / 30.0, fb, k + 1, out);  // same set: cached
+  EXPECT_GE(stage.cache().hits(), 2u);
+  const fem::LocalModel fresh =
+      fem::make_local_model(stage.model(), stage.state(), stage.contact(), stage.loads(), out.local.time);
+  const int n = 3 * fresh.count;
+  ASSERT_EQ(out.local.count, fresh.count);
+  EXPECT_LT((out.local.stiffness - fresh.stiffness).norm(), 1e-9 * fresh.stiffness.norm());
+  EXPECT_LT((out.local.u0.head(n) - fresh.u0.head(n)).norm(), 1e-12 + 1e-9 * fresh.u0.head(n).norm());
+  EXPECT_LT((out.local.f0.head(n) - fresh.f0.head(n)).norm(), 1e-12);
+}
+
+TEST(FemVisionStage, LocalModelEqualsAFullResolveWithTheTrackedNodesPrescribed) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  const mesh::TetMesh m = mesh::make_mesh(scene);
+  const std::vector<int>& dots = m.set("dots");
+  const std::vector<int>& clamp = m.set("clamp");
+  app::FemVisionStage stage(m, scene.material, clamp, dots, 6, "test");
+  // Tracked frames: the dots moved by the bulge (an analytic field, not the FEM), with noise.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0, 0.02);
+  auto frame_at = [&](double t, std::uint64_t k) {
+    TrackedFrame f;
+    f.time = t;
+    f.sequence = k;
+    f.valid = true;
+    const auto field = app::beating_bulge(scene.membrane.radius, 1.5, t, 1.2);
+    for (int node : dots) {
+      const Eigen::Vector3d x = m.nodes.row(node).transpose();
+      f.points.push_back(x + field(x.x(), x.y()) +
+                         (k ? Eigen::Vector3d(noise(rng), noise(rng), noise(rng)) : Eigen::Vector3d::Zero()));
+      f.point_valid.push_back(1);
+    }
+    return f;
+  };
+  ContactFeedback fb;
+  fb.stylus = {4, 3, 1};
+  ContactModel out;
+  ASSERT_TRUE(stage.update(frame_at(0, 0), fb, 1, out));  // the reference shape
+  std::normal_distribution<double> N(0, 0.3);
+  double worst = 0;
+  for (int k = 1; k <= 4; ++k) {
+    const TrackedFrame f = frame_at(0.1 * k, static_cast<std::uint64_t>(k));
+    ASSERT_TRUE(stage.update(f, fb, static_cast<std::uint64_t>(k + 1), out));
+    ASSERT_TRUE(prepare_contact_model(out));
+    const std::vector<int>& c = stage.contact();
+    fem::Constraints cons;
+    cons.clamp(clamp);
+    for (std::size_t i = 0; i < dots.size(); ++i)
+      cons.prescribe(dots[i], f.points[i] - frame_at(0, 0).points[i]);
+    const int n = 3 * out.local.count;
+    fem::LocalModel::Vector u = out.local.u0, force;
+    for (int i = 0; i < n; ++i) u[i] += N(rng);
+    for (int i = 0; i < out.local.count; ++i)
+      cons.prescribe(c[static_cast<std::size_t>(i)], u.segment<3>(3 * i));
+    fem::FemModel full(m, scene.material, cons);
+    fem::FemState st = full.make_state();
+    full.solve(cons, st);
+    Eigen::VectorXd ref(n);
+    for (int i = 0; i < out.local.count; ++i)
+      ref.segment<3>(3 * i) = st.reaction.segment<3>(3 * c[static_cast<std::size_t>(i)]);
+    out.local.force(u, force);
+    worst = std::max(worst, (force.head(n) - ref).norm() / ref.norm());
+    fb.contact = true;
+    fb.triangle = closest_point(out.surface, fb.stylus, 1e9).triangle;
+    fb.bary = Eigen::Vector3d(0.2, 0.5, 0.3);
+  }
+  std::printf("vision-driven local model vs full re-solve: worst relative error %.3g\n", worst);
+  EXPECT_LT(worst, 1e-6);
+  // A frame with an absurd jump (a dot 8 mm off) is flagged: update() refuses it.
+  TrackedFrame bad = frame_at(0.5, 9);
+  bad.points[3].z() += 8;
+  const Eigen::VectorXd before = stage.solver().state().u;
+  EXPECT_FALSE(stage.update(bad, fb, 9, out));
+  EXPECT_EQ((stage.solver().state().u - before).norm(), 0.0);
+  EXPECT_EQ(stage.flagged(), 1u);
+  // A frame whose point count does not match the tracked set is an error, not a silent answer.
+  TrackedFrame short_frame = frame_at(0.5, 10);
+  short_frame.points.pop_back();
+  short_frame.point_valid.pop_back();
+  EXPECT_THROW(stage.update(short_frame, fb, 10, out), std::runtime_error);
+}
+
+vision::StereoRig scene_rig(const mesh::Scene& scene) { return vision::read_rig(scene.rig); }
+
+TEST(VisionStage, DotTrackerOnTheTwinsBeatingMembraneRecoversTheTruth) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {});
+  const vision::StereoRig rig = scene_rig(scene);
+  const int n = 6;
+  app::StereoLoop loop = app::render_beating_membrane(scene, rig, n, 30, 1.5, 1, nullptr);
+  ASSERT_EQ(loop.frames.size(), static_cast<std::size_t>(n));
+  app::DotTrackedFrames source(rig, scene.membrane.dots, loop);
+  std::vector<double> err;
+  int valid = 0, total = 0;
+  for (int k = 0; k < 2 * n; ++k) {  // twice round the loop: the wrap-around is tracked too
+    TrackedFrame f;
+    source.track(static_cast<std::uint64_t>(k), k / 30.0, f);
+    vision::TwinMembrane tm;
+    tm.radius = scene.membrane.radius;
+    tm.dots = scene.membrane.dots;
+    tm.displacement = app::beating_bulge(scene.membrane.radius, 1.5, (k % n) / 30.0, 30.0 / n);
+    const std::vector<Eigen::Vector3d> truth = vision::MembraneSurface(tm).dot_positions();
+    ASSERT_EQ(f.points.size(), truth.size());
+    EXPECT_TRUE(f.valid);
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      ++total;
+      if (!f.point_valid[i]) continue;
+      ++valid;
+      err.push_back((f.points[i] - truth[i]).squaredNorm());
+    }
+  }
+  double sum = 0;
+  for (double e : err) sum += e;
+  const double rms = std::sqrt(sum / static_cast<double>(err.size()));
+  std::printf("dot tracker on the session's twin loop: %d of %d valid, 3-D RMS %.4f mm\n", valid, total, rms);
+  EXPECT_GT(valid, total * 9 / 10);
+  EXPECT_LT(rms, 0.1);
+}
+
+TEST(VisionStage, FramesTheTrackerFlagsKeepTheLastGoodModelInARealSession) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  const vision::StereoRig rig = scene_rig(scene);
+  app::StereoLoop loop = app::render_beating_membrane(scene, rig, 10, 30, 1.5, 1, nullptr);
+  // Frames 4..6 of every beat are black (the camera covered): no dot is seen there.
+  for (int k = 4; k <= 6; ++k) {
+    loop.frames[static_cast<std::size_t>(k)].left.setTo(0);
+    loop.frames[static_cast<std::size_t>(k)].right.setTo(0);
+  }
+  app::DotTrackedFrames source(rig, scene.membrane.dots, loop);
+  const mesh::TetMesh m = mesh::make_mesh(scene);
+  app::FemVisionStage stage(m, scene.material, m.set("clamp"), m.set("dots"), 6, "test");
+  InputDevice dev(1e-3);
+  dev.set_pose({3, 2, -1.5});
+  SessionConfig cfg;
+  cfg.duration = 2.0;
+  SessionRunner runner(dev, stage, cfg, &source);
+  runner.start();
+  std::vector<std::pair<std::uint64_t, bool>> seen;  // model sequence at each snapshot, frame flagged
+  SessionSnapshot snap;
+  while (runner.running()) {
+    if (runner.snapshot(snap)) seen.emplace_back(snap.model_sequence, snap.watchdog);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const SessionSummary s = runner.wait();
+  std::printf("tracked session: %llu frames, %llu flagged, %llu models rejected, %llu solves, %llu trips\n",
+              static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.frames_invalid),
+              static_cast<unsigned long long>(s.models_rejected), static_cast<unsigned long long>(s.solves),
+              static_cast<unsigned long long>(s.timing.watchdog_trips));
+  EXPECT_GE(s.frames, 40u);
+  EXPECT_GE(s.frames_invalid, 12u);  // 3 of every 10 frames, by the tracker itself
+  EXPECT_LE(s.frames_invalid, s.frames / 2);
+  EXPECT_GE(s.models_rejected, 1u);
+  EXPECT_EQ(s.timing.nonfinite, 0u);
+  EXPECT_EQ(s.timing.watchdog_trips, 0u);  // 0.1 s gaps: the last good model stays in force
+  // The dots were re-acquired after every black stretch: models kept coming to the end.
+  ASSERT_GE(seen.size(), 10u);
+  EXPECT_GT(seen.back().first, seen[seen.size() / 2].first);
+  EXPECT_THAT(s.vision, ::testing::HasSubstr("dot tracker"));
 }
 
 }  // namespace

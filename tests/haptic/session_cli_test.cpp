@@ -48,17 +48,17 @@ TEST(SessionCli, ShortRunWritesLogAndSummary) {
 TEST(SessionCli, ScriptedDeviceFromCsv) {
   const auto dir = scratch_dir("session_cli_scripted");
   std::ofstream(dir / "path.csv") << "t_s,x_mm,y_mm,z_mm\n0,0,0,5\n0.5,0,0,-2\n1,0,0,5\n";
-  const auto r =
-      run_beatsim("session --vision scripted --model synthetic --duration 1 --device 'scripted:" + (dir / "path.csv").string() +
-                  "' --summary '" + (dir / "s.json").string() + "'");
+  const auto r = run_beatsim("session --vision scripted --model synthetic --duration 1 --device 'scripted:" +
+                             (dir / "path.csv").string() + "' --summary '" + (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(slurp(dir / "s.json"), HasSubstr("\"device\": \"scripted\""));
 }
 
 TEST(SessionCli, VisionDropOutTripsTheWatchdogAndKeepsTheLastGoodModel) {
   const auto dir = scratch_dir("session_cli_dropout");
-  const auto r = run_beatsim("session --vision scripted --model synthetic --duration 1.5 --vision-dropout 0.5:0.4 --summary '" +
-                             (dir / "s.json").string() + "'");
+  const auto r = run_beatsim(
+      "session --vision scripted --model synthetic --duration 1.5 --vision-dropout 0.5:0.4 --summary '" +
+      (dir / "s.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string json = slurp(dir / "s.json");
   SCOPED_TRACE(json);
@@ -74,6 +74,31 @@ TEST(SessionCli, VisionDropOutTripsTheWatchdogAndKeepsTheLastGoodModel) {
   EXPECT_EQ(number("nonfinite_forces"), 0);
 }
 
+TEST(SessionCli, RealVisionOnTheTwinDrivesTheFemAndADropOutKeepsTheLastGoodModel) {
+  const auto dir = scratch_dir("session_cli_twin");
+  const auto r = run_beatsim(
+      "session --vision twin --set mesh.edge_length=8 --twin-frames 10 --supersample 1 --duration 2.5 "
+      "--vision-dropout 1.2:0.4 --summary '" +
+      (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("rendering the twin"));  // progress of the pre-rendering
+  const std::string json = slurp(dir / "s.json");
+  SCOPED_TRACE(json);
+  auto number = [&](const std::string& key) {
+    const auto pos = json.find("\"" + key + "\": ");
+    return pos == std::string::npos ? -1.0 : std::stod(json.substr(pos + key.size() + 4));
+  };
+  EXPECT_THAT(json, HasSubstr("dot tracker + triangulation on twin"));
+  EXPECT_THAT(json, HasSubstr("fem driven by vision"));
+  EXPECT_GE(number("frames"), 50);
+  EXPECT_GE(number("frames_invalid"), 8);
+  EXPECT_GE(number("models_rejected"), 1);
+  EXPECT_GE(number("watchdog_trips"), 1);
+  EXPECT_EQ(number("nonfinite_forces"), 0);
+  EXPECT_GT(number("contact_ticks"), 100);  // the simulated hand pressed the tracked membrane
+  EXPECT_GT(number("force_max_N"), 0.1);
+}
+
 TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   auto r = run_beatsim("session --device wand --duration 1");
   EXPECT_EQ(r.exit_code, 2);
@@ -81,9 +106,16 @@ TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   r = run_beatsim("session --vision scripted --model synthetic --duration -3");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("--duration"));
-  r = run_beatsim("session --vision scripted --model synthetic --device scripted:/nonexistent.csv --duration 1");
+  r = run_beatsim(
+      "session --vision scripted --model synthetic --device scripted:/nonexistent.csv --duration 1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("nonexistent.csv"));
+  r = run_beatsim("session --vision webcam --duration 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--vision"));
+  r = run_beatsim("session --vision recorded --left 'l_%04d.png' --duration 1");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--right"));
 }
 
 TEST(SessionCli, HelpTeaches) {
