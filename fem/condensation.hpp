@@ -16,12 +16,19 @@
 namespace beatsim::fem {
 
 // K*_SS (N/mm) for nodes S, all of which must be constrained in the model (throws
-// std::invalid_argument naming the first that is not). Cost: 3|S| solves.
+// std::invalid_argument naming the first that is not). Cost: 3|S| sparse forward solves over
+// the elimination-tree reach of each node's neighbours (FemModel::inverse_quadratic_form).
 Eigen::MatrixXd condense(const FemModel& model, const std::vector<int>& nodes);
 
 // C_cc (mm/N): displacement of the free nodes c under unit forces on c, the other constrained
 // nodes held. Throws std::invalid_argument for a node that is constrained or out of range.
 Eigen::MatrixXd compliance(const FemModel& model, const std::vector<int>& nodes);
+
+// K*_cc = C_cc^-1 (N/mm) for free nodes c: the stiffness of the body seen from c with every other
+// free dof relaxed and the constrained ones held. Depends on the node set only, not on the state
+// (fem/contact_condenser.hpp caches it). Cost: 3|c| sparse forward solves along the elimination
+// tree (a few ms on the default membrane).
+Eigen::MatrixXd contact_stiffness(const FemModel& model, const std::vector<int>& contact);
 
 // The Norton-equivalent local model for contact nodes c (free in the model, at most
 // LocalModel::kMaxNodes): K*_cc = C_cc^-1 (the stiffness of the body seen from c with every other

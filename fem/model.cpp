@@ -1,45 +1,16 @@
 #include "fem/model.hpp"
 
-#include <cholmod.h>
-
 #include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <numeric>
 #include <string>
 
+#include "fem/detail/cholmod.hpp"
 #include "fem/stiffness.hpp"
 
 namespace beatsim::fem {
-
-// CHOLMOD's common, the factor and reusable solve workspaces. CHOLMOD's common is not thread
-// safe, so solves on one model are serialised by a mutex (the 30 Hz loop has one solver thread).
-struct FemModel::Cholmod {
-  cholmod_common common{};
-  cholmod_factor* L = nullptr;
-  cholmod_dense* X = nullptr;
-  cholmod_dense* Y = nullptr;
-  cholmod_dense* E = nullptr;
-  std::mutex mutex;
-  Cholmod() {
-    cholmod_start(&common);
-    common.supernodal = CHOLMOD_SUPERNODAL;
-    common.print = 0;
-    common.error_handler = nullptr;
-    common.quick_return_if_not_posdef = 1;
-  }
-  ~Cholmod() {
-    cholmod_free_dense(&X, &common);
-    cholmod_free_dense(&Y, &common);
-    cholmod_free_dense(&E, &common);
-    cholmod_free_factor(&L, &common);
-    cholmod_finish(&common);
-  }
-  Cholmod(const Cholmod&) = delete;
-  Cholmod& operator=(const Cholmod&) = delete;
-};
 
 namespace {
 

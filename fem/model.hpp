@@ -78,6 +78,13 @@ class FemModel {
   // Y = L^-1 P B with K_II = P^T L L^T P (the forward half of a solve), so that
   // B^T K_II^-1 B = Y^T Y: the Schur complement needs only this half (fem/condensation.cpp).
   Eigen::MatrixXd forward_solve_free(const Eigen::MatrixXd& B) const;
+  // G = B^T K_II^-1 B (m by m) for a sparse B over the free dofs (#free by m), from the forward
+  // half only: G = Y^T Y with Y = L^-1 P B, and each column's forward solve touches only the
+  // supernodes on the elimination-tree reach of its nonzeros (Gilbert & Peierls 1988; Davis,
+  // Direct Methods for Sparse Linear Systems, 2006, sec. 3.2), with dense kernels on the
+  // supernodes shared by several columns. Exact, cost independent of the factor's size outside
+  // the reach (fem/sparse_forward.cpp). Allocates.
+  Eigen::MatrixXd inverse_quadratic_form(const Eigen::SparseMatrix<double>& B) const;
   // In-place single solve over the free dofs without allocation after the first call.
   void solve_free_inplace(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 

@@ -9,12 +9,15 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "fem/condensation.hpp"
+#include "fem/contact_condenser.hpp"
 #include "fem/model.hpp"
 #include "fem/vision_driven.hpp"
 #include "mesh/heart_patch.hpp"
@@ -32,13 +35,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct Membrane {
   mesh::Scene scene = mesh::load_scene("membrane");
   mesh::TetMesh mesh = mesh::make_mesh(scene);
-  std::unique_ptr<VisionDrivenSolver> vision, sparse;
+  std::unique_ptr<VisionDrivenSolver> vision, sparse, vision_double;
   Eigen::MatrixX3d d;
   Membrane() {
     VisionDrivenOptions o;
     o.method = FrameMethod::superposition;
     vision = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
                                                   mesh.node_sets.at("dots"), o);
+    o.single_precision = false;
+    vision_double = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
+                                                         mesh.node_sets.at("dots"), o);
     o.method = FrameMethod::sparse_solve;
     sparse = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
                                                   mesh.node_sets.at("dots"), o);
@@ -96,10 +102,13 @@ Heart& heart() {
   return h;
 }
 
-// Arg 0: superposition of unit responses (the automatic choice), 1: per-frame sparse solve.
+// Arg 0: superposition of unit responses in float (the automatic choice), 1: per-frame sparse
+// solve, 2: superposition in double.
 void BM_MembraneVisionDrivenSolve(benchmark::State& state) {
   Membrane& m = membrane();
-  VisionDrivenSolver& v = state.range(0) == 0 ? *m.vision : *m.sparse;
+  VisionDrivenSolver& v = state.range(0) == 0   ? *m.vision
+                          : state.range(0) == 1 ? *m.sparse
+                                                : *m.vision_double;
   for (auto _ : state) {
     const VisionFrame& r = v.frame(m.d);
     benchmark::DoNotOptimize(r.total_force);
@@ -112,7 +121,25 @@ void BM_MembraneVisionDrivenSolve(benchmark::State& state) {
   state.counters["tets"] = m.mesh.tet_count();
   state.counters["factor_MB"] = model.factor_bytes() / 1e6;
 }
-BENCHMARK(BM_MembraneVisionDrivenSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MembraneVisionDrivenSolve)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+// Float against the sparse double solve on the same frame: the rounding the float storage costs.
+void BM_MembraneFloatSuperpositionError(benchmark::State& state) {
+  Membrane& m = membrane();
+  for (auto _ : state) benchmark::DoNotOptimize(m.vision->frame(m.d).total_force);
+  m.sparse->frame(m.d);
+  const Eigen::VectorXd& a = m.vision->state().u;
+  const Eigen::VectorXd& b = m.sparse->state().u;
+  state.counters["field_rel_diff"] = (a - b).norm() / b.norm();
+  const Eigen::Vector3d fa = m.vision->frame(m.d).total_force, fb = m.sparse->frame(m.d).total_force;
+  state.counters["force_rel_diff"] = (fa - fb).norm() / fb.norm();
+}
+BENCHMARK(BM_MembraneFloatSuperpositionError)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The condensation onto the paper's 47 surface nodes (31 dots + 16 rim nodes).
 void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {
@@ -122,13 +149,85 @@ void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {
   Constraints bc;
   bc.clamp(m.mesh.node_sets.at("clamp")).clamp(S);
   const FemModel model(m.mesh, m.scene.material, bc);
+  std::vector<int> cidx;
+  for (int n : S)
+    for (int i = 0; i < 3; ++i) cidx.push_back(3 * model.constrained_index(n) + i);
+  Eigen::MatrixXd K;
   for (auto _ : state) {
-    const Eigen::MatrixXd K = condense(model, S);
+    if (state.range(0) == 0) {
+      K = condense(model, S);  // sparse right-hand sides, reach only
+    } else {                   // round 1: dense multi-RHS forward solve over the whole factor
+      Eigen::MatrixXd KIS(model.K_IC().rows(), static_cast<Eigen::Index>(cidx.size()));
+      for (std::size_t j = 0; j < cidx.size(); ++j)
+        KIS.col(static_cast<Eigen::Index>(j)) = model.K_IC().col(cidx[j]);
+      const Eigen::MatrixXd Y = model.forward_solve_free(KIS);
+      K = Y.transpose() * Y;
+    }
     benchmark::DoNotOptimize(K.data());
   }
   state.counters["nodes"] = static_cast<double>(S.size());
+  state.counters["dofs"] = model.dof_count();
 }
-BENCHMARK(BM_CondenseOntoThe47PaperNodes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CondenseOntoThe47PaperNodes)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+
+// The 30 Hz session refresh on the default membrane as apps/fem_stage.hpp does it: clamp moved,
+// a contact load on three top nodes, one solve, then the local model on 6 contact nodes.
+//   Arg 0: unchanged contact set, ContactCondenser (cache hit): a solve plus O(|c|^2);
+//   Arg 1: a new contact set every refresh, ContactCondenser (miss: sparse compliance solves);
+//   Arg 2: a new set every refresh through make_local_model (the call the stage makes today);
+//   Arg 3: the local model alone for a new set (sparse compliance), no solve.
+void BM_SessionRefresh(benchmark::State& state) {
+  Membrane& m = membrane();
+  static const FemModel model(m.mesh, m.scene.material, Constraints{}.clamp(m.mesh.node_sets.at("clamp")));
+  FemState s = model.make_state();
+  // Contact sets: the 6 free top nodes nearest points along a diameter.
+  std::vector<std::vector<int>> sets;
+  const auto& top = m.mesh.node_sets.at("top");
+  for (int k = 0; k < 64; ++k) {
+    const Eigen::Vector2d p(-25 + 50.0 * k / 63, 3.0);
+    std::vector<std::pair<double, int>> near;
+    for (int n : top)
+      if (model.constrained_index(n) < 0)
+        near.emplace_back((m.mesh.nodes.row(n).head<2>().transpose() - p).norm(), n);
+    std::partial_sort(near.begin(), near.begin() + 6, near.end());
+    std::vector<int> c;
+    for (int i = 0; i < 6; ++i) c.push_back(near[static_cast<std::size_t>(i)].second);
+    sets.push_back(c);
+  }
+  ContactCondenser condenser(model, 16);
+  Eigen::VectorXd u_con(static_cast<Eigen::Index>(model.constrained_dofs().size()));
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.dof_count());
+  const int mode = static_cast<int>(state.range(0));
+  std::size_t i = 0;
+  LocalModel lm;
+  for (auto _ : state) {
+    const std::vector<int>& c = sets[mode == 0 ? 0 : i % sets.size()];
+    ++i;
+    if (mode != 3) {
+      const double t = 0.033 * static_cast<double>(i);
+      for (Eigen::Index k = 0; k < u_con.size(); k += 3) u_con.segment<3>(k) << 0, 0, 0.5 * std::sin(6 * t);
+      f.setZero();
+      for (int a = 0; a < 3; ++a) f(3 * c[static_cast<std::size_t>(a)] + 2) = -0.1;
+      model.solve(u_con, f, s);
+    }
+    lm = mode <= 1 ? condenser.local_model(s, c, f, 0) : make_local_model(model, s, c, f, 0);
+    benchmark::DoNotOptimize(lm.stiffness.data());
+  }
+  state.counters["cache_hits"] = static_cast<double>(condenser.hits());
+  state.counters["cache_misses"] = static_cast<double>(condenser.misses());
+}
+BENCHMARK(BM_SessionRefresh)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 void BM_LocalModelForce(benchmark::State& state) {
   Membrane& m = membrane();

@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -50,7 +52,18 @@ TEST(Indenter, RigidTipIsStifferThanThePressurePatchAndStifferOffCentre) {
 
 // Prescribing the loaded solution at every loaded node reproduces it, and the tracked nodes'
 // reactions are exactly the applied load.
-TEST(VisionDriven, ReproducesALoadedSolutionAndItsForce) {
+// Float unit responses (VisionDrivenOptions::single_precision): storing U and R in float rounds
+// each entry by 2^-24 and the float product adds at most n 2^-24 |U||u| (Higham, Accuracy and
+// Stability of Numerical Algorithms, 2002, eq. 3.11) with n = 3|T| terms, so with |T| <= 40 and
+// |U||u| within 10x of |U u| (mild cancellation) a frame stays within 1e-4 relative of the double
+// solve; measured ~1e-6. Tracking noise is 0.015 mm on ~1 mm, 1e-2 relative.
+constexpr double kFloatTolerance = 1e-4;
+
+class VisionDrivenPrecision : public ::testing::TestWithParam<bool> {};
+
+TEST_P(VisionDrivenPrecision, ReproducesALoadedSolutionAndItsForce) {
+  const bool single = GetParam();
+  const double tol_u = single ? kFloatTolerance : 1e-9, tol_f = single ? kFloatTolerance : 1e-8;
   const mesh::TetMesh m = disc();
   const auto& top = m.node_sets.at("top");
   const FemModel loaded(m, kRubber, Constraints{}.clamp(m.node_sets.at("clamp")));
@@ -60,20 +73,26 @@ TEST(VisionDriven, ReproducesALoadedSolutionAndItsForce) {
   std::vector<int> tracked;
   for (int n = 0; n < m.node_count(); ++n)
     if (f.segment<3>(3 * n).norm() > 0) tracked.push_back(n);
-  VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked);
+  ASSERT_LE(tracked.size(), 40u);
+  VisionDrivenOptions o;
+  o.single_precision = single;
+  VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked, o);
+  ASSERT_TRUE(vd.uses_superposition());
   Eigen::MatrixX3d d(static_cast<Eigen::Index>(tracked.size()), 3);
   for (std::size_t k = 0; k < tracked.size(); ++k)
     d.row(static_cast<Eigen::Index>(k)) = s.u.segment<3>(3 * tracked[k]);
   const VisionFrame& r = vd.frame(d);
   ASSERT_TRUE(r.ok) << r.flag;
-  EXPECT_LT((vd.state().u - s.u).norm(), 1e-9 * s.u.norm());
-  EXPECT_NEAR(r.total_force.z(), -3.0, 1e-8);
-  EXPECT_NEAR(r.total_force.head<2>().norm(), 0, 1e-8);
+  EXPECT_LT((vd.state().u - s.u).norm(), tol_u * s.u.norm());
+  EXPECT_NEAR(r.total_force.z(), -3.0, 3.0 * tol_f);
+  EXPECT_NEAR(r.total_force.head<2>().norm(), 0, 3.0 * tol_f);
   for (std::size_t k = 0; k < tracked.size(); ++k)
-    EXPECT_LT((vd.reaction(static_cast<int>(k)) - f.segment<3>(3 * tracked[k])).norm(), 1e-8);
+    EXPECT_LT((vd.reaction(static_cast<int>(k)) - f.segment<3>(3 * tracked[k])).norm(), 3.0 * tol_f);
 }
 
-TEST(VisionDriven, SuperpositionOfUnitResponsesEqualsTheSparseSolve) {
+TEST_P(VisionDrivenPrecision, SuperpositionOfUnitResponsesEqualsTheSparseSolve) {
+  const bool single = GetParam();
+  const double tol = single ? kFloatTolerance : 1e-9;
   const mesh::TetMesh m = disc();
   std::vector<int> tracked;
   for (int n : m.node_sets.at("top"))
@@ -81,23 +100,37 @@ TEST(VisionDriven, SuperpositionOfUnitResponsesEqualsTheSparseSolve) {
   VisionDrivenOptions a, b;
   a.method = FrameMethod::sparse_solve;
   b.method = FrameMethod::superposition;
+  b.single_precision = single;
   VisionDrivenSolver sa(m, kRubber, m.node_sets.at("clamp"), tracked, a),
       sb(m, kRubber, m.node_sets.at("clamp"), tracked, b);
   EXPECT_FALSE(sa.uses_superposition());
   EXPECT_TRUE(sb.uses_superposition());
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> U(-0.5, 0.5);
+  double worst = 0;
   for (int f = 0; f < 3; ++f) {
     Eigen::MatrixX3d d(static_cast<Eigen::Index>(tracked.size()), 3);
     for (Eigen::Index k = 0; k < d.rows(); ++k) d.row(k) << U(rng), U(rng), U(rng);
     ASSERT_TRUE(sa.frame(d).ok);
     ASSERT_TRUE(sb.frame(d).ok);
-    EXPECT_LT((sa.state().u - sb.state().u).norm(), 1e-10 * sa.state().u.norm());
-    EXPECT_LT((sa.state().reaction - sb.state().reaction).norm(), 1e-9 * sa.state().reaction.norm());
+    const double eu = (sa.state().u - sb.state().u).norm() / sa.state().u.norm();
+    worst = std::max(worst, eu);
+    EXPECT_LT(eu, tol);
+    EXPECT_LT((sa.state().reaction - sb.state().reaction).norm(), tol * sa.state().reaction.norm());
     EXPECT_LT((sa.frame(d).total_force - sb.frame(d).total_force).norm(),
-              1e-9 * (1 + sa.frame(d).total_force.norm()));
+              tol * (1 + sa.frame(d).total_force.norm()));
   }
+  // Float storage does round: a result identical to the double solve would mean it was not used.
+  if (single) {
+    EXPECT_GT(worst, 1e-12);
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", worst);
+  RecordProperty("worst_relative_difference", text);
 }
+
+INSTANTIATE_TEST_SUITE_P(DoubleAndFloat, VisionDrivenPrecision, ::testing::Bool(),
+                         [](const auto& p) { return p.param ? "float" : "double"; });
 
 TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
   const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
@@ -136,6 +169,52 @@ TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
   EXPECT_LT((vd.state().u - good).norm(), 1e-12 * good.norm());
   EXPECT_THROW(VisionDrivenSolver(m, kRubber, m.node_sets.at("clamp"), {m.node_sets.at("clamp")[0]}),
                std::invalid_argument);
+}
+
+// A jump is flagged, but a jump that stays (reanchor_frames frames agreeing with each other) is
+// believed: the track re-anchors there instead of staying flagged until it comes back.
+TEST(VisionDriven, ReanchorsAfterAPersistentJumpAndRejectsOutliers) {
+  const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
+  std::vector<int> tracked;
+  for (int n : m.node_sets.at("top"))
+    if (m.nodes.row(n).head<2>().norm() < 20 && tracked.size() < 6) tracked.push_back(n);
+  VisionDrivenOptions opt;
+  opt.max_jump = 1.0;
+  opt.reanchor_frames = 3;
+  VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked, opt);
+  Eigen::MatrixX3d d = Eigen::MatrixX3d::Zero(6, 3);
+  d.col(2).setConstant(-0.5);
+  ASSERT_TRUE(vd.frame(d).ok);
+  // A single outlier frame is flagged; the next frame, back near the last good one, is accepted.
+  Eigen::MatrixX3d out = d;
+  out(2, 2) = -3.0;
+  EXPECT_FALSE(vd.frame(out).ok);
+  EXPECT_TRUE(vd.frame(d).ok);
+  // A step that persists: flagged twice, accepted (re-anchored) on the third consistent frame.
+  Eigen::MatrixX3d step = d;
+  step.col(2).setConstant(-2.0);
+  EXPECT_FALSE(vd.frame(step).ok);
+  step(0, 2) = -2.1;  // small motion after the step: still consistent with the frame before
+  const VisionFrame& second = vd.frame(step);
+  EXPECT_FALSE(second.ok);
+  EXPECT_NE(second.flag.find("2 of 3"), std::string::npos) << second.flag;
+  const VisionFrame& third = vd.frame(step);
+  EXPECT_TRUE(third.ok) << third.flag;
+  EXPECT_TRUE(third.reanchored);
+  EXPECT_NEAR(vd.state().u(3 * tracked[1] + 2), -2.0, 1e-12);
+  // Later frames near the new place are good (not sticky), without re-anchoring.
+  step(1, 2) = -1.9;
+  EXPECT_TRUE(vd.frame(step).ok);
+  EXPECT_FALSE(vd.frame(step).reanchored);
+  // Jumps that disagree with each other (noise bursts) never re-anchor.
+  for (int k = 0; k < 6; ++k) {
+    Eigen::MatrixX3d burst = step;
+    burst(3, 2) = (k % 2 == 0) ? -5.0 : 1.0;
+    EXPECT_FALSE(vd.frame(burst).ok) << "burst frame " << k;
+  }
+  EXPECT_NEAR(vd.state().u(3 * tracked[3] + 2), -2.0, 1e-12);
+  opt.reanchor_frames = 0;
+  EXPECT_THROW(VisionDrivenSolver(m, kRubber, m.node_sets.at("clamp"), tracked, opt), std::invalid_argument);
 }
 
 }  // namespace
