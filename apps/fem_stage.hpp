@@ -8,18 +8,18 @@
 //   (their measured displacements, superposition) and the base/clamp held; flagged frames keep the
 //   last good model.
 // Then the Norton-equivalent LocalModel of the contact nodes. Its stiffness K*_cc depends only on
-// the contact set (linear model, fixed constraints), so it is cached per set (LocalModelCache) and
+// the contact set (linear model, fixed constraints), so fem::ContactCondenser caches it per set and
 // a refresh only fills u_c0 and f_c0. Header-only so that tests can drive the very same stages.
 #pragma once
 
 #include <algorithm>
-#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "fem/condensation.hpp"
 #include "fem/constraints.hpp"
+#include "fem/contact_condenser.hpp"
 #include "fem/model.hpp"
 #include "fem/vision_driven.hpp"
 #include "haptic/model_stage.hpp"
@@ -94,42 +94,6 @@ inline std::vector<int> choose_contact_nodes(const fem::FemModel& model, const h
   return c;
 }
 
-// K*_cc per contact set: fem::make_local_model's compliance costs 3|c| sparse solves, but for the
-// linear model with fixed constraints it depends on the set alone, so it is computed once per set
-// and a refresh only fills u_c0, f_c0 (exactly what make_local_model would give).
-class LocalModelCache {
- public:
-  explicit LocalModelCache(std::size_t capacity = 256) : capacity_(capacity) {}
-  fem::LocalModel make(const fem::FemModel& model, const fem::FemState& state,
-                       const std::vector<int>& contact, const Eigen::VectorXd& f, double time) {
-    auto it = cache_.find(contact);
-    if (it == cache_.end()) {
-      ++misses_;
-      if (cache_.size() >= capacity_) cache_.clear();  // sets far from the stylus are not needed again
-      it = cache_.emplace(contact, fem::make_local_model(model, state, contact, f, time)).first;
-    } else {
-      ++hits_;
-    }
-    fem::LocalModel lm = it->second;
-    for (int k = 0; k < lm.count; ++k) {
-      const int node = contact[static_cast<std::size_t>(k)];
-      lm.u0.segment<3>(3 * k) = state.u.segment<3>(3 * node);
-      lm.f0.segment<3>(3 * k) =
-          f.size() != 0 ? Eigen::Vector3d(f.segment<3>(3 * node)) : Eigen::Vector3d::Zero();
-    }
-    lm.time = time;
-    lm.sequence = state.sequence;
-    return lm;
-  }
-  std::uint64_t hits() const { return hits_; }
-  std::uint64_t misses() const { return misses_; }
-
- private:
-  std::size_t capacity_;
-  std::map<std::vector<int>, fem::LocalModel> cache_;
-  std::uint64_t hits_ = 0, misses_ = 0;
-};
-
 class FemMembraneStage final : public haptic::ModelStage {
  public:
   FemMembraneStage(const mesh::Scene& scene, haptic::RimMotion rim, int contact_nodes = 6)
@@ -139,7 +103,8 @@ class FemMembraneStage final : public haptic::ModelStage {
                    int contact_nodes)
       : model_(tets, material, fem::Constraints().clamp(tets.set("clamp"))),
         rim_(std::move(rim)),
-        contact_nodes_(contact_nodes) {
+        contact_nodes_(contact_nodes),
+        condenser_(model_) {
     if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
       throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
     surface_ = top_surface(model_.mesh());
@@ -177,7 +142,7 @@ class FemMembraneStage final : public haptic::ModelStage {
     haptic::set_positions(out.surface, positions_);
     if (face < 0) face = haptic::closest_point(out.surface, point, 1e9).triangle;
     contact_ = choose_contact_nodes(model_, surface_, positions_, point, face, contact_nodes_);
-    out.local = cache_.make(model_, state_, contact_, loads_, t);
+    out.local = condenser_.local_model(state_, contact_, loads_, t);
     out.local.sequence = sequence;
     out.time = t;
   }
@@ -193,7 +158,7 @@ class FemMembraneStage final : public haptic::ModelStage {
   const Eigen::VectorXd& loads() const { return loads_; }
   const Eigen::VectorXd& clamp_values() const { return u_con_; }
   const std::vector<int>& contact() const { return contact_; }
-  const LocalModelCache& cache() const { return cache_; }
+  const fem::ContactCondenser& condenser() const { return condenser_; }
 
  private:
   Eigen::Vector3d deformed(int v) const {
@@ -209,7 +174,7 @@ class FemMembraneStage final : public haptic::ModelStage {
   fem::FemState state_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<int> contact_;
-  LocalModelCache cache_;
+  fem::ContactCondenser condenser_;
 };
 
 // The vision-driven stage: each tracked frame's measured displacements (point - its position in
@@ -222,10 +187,11 @@ class FemVisionStage final : public haptic::ModelStage {
   FemVisionStage(const mesh::TetMesh& tets, const mesh::Material& material, const std::vector<int>& held,
                  std::vector<int> tracked, int contact_nodes, std::string what,
                  const std::string& surface_set = "top")
-      : driven_(tets, material, held, tracked),
+      : driven_(tets, material, held, tracked, exact_options()),
         tracked_(std::move(tracked)),
         contact_nodes_(contact_nodes),
-        what_(std::move(what)) {
+        what_(std::move(what)),
+        condenser_(driven_.model()) {
     if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
       throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
     surface_ = top_surface(driven_.model().mesh(), surface_set);
@@ -276,7 +242,7 @@ class FemVisionStage final : public haptic::ModelStage {
       face = haptic::closest_point(out.surface, point, 1e9).triangle;
     }
     contact_ = choose_contact_nodes(driven_.model(), surface_, positions_, point, face, contact_nodes_);
-    out.local = cache_.make(driven_.model(), st, contact_, Eigen::VectorXd(), frame.time);
+    out.local = condenser_.local_model(st, contact_, Eigen::VectorXd(), frame.time);
     out.local.sequence = sequence;
     out.time = frame.time;
     return true;
@@ -293,10 +259,16 @@ class FemVisionStage final : public haptic::ModelStage {
   const haptic::Surface& surface() const { return surface_; }
   const std::vector<int>& contact() const { return contact_; }
   const std::vector<int>& tracked() const { return tracked_; }
-  const LocalModelCache& cache() const { return cache_; }
+  const fem::ContactCondenser& condenser() const { return condenser_; }
   std::uint64_t flagged() const { return flagged_; }
 
  private:
+  // Double-precision unit responses: the local model must match a full re-solve to 1e-6.
+  static fem::VisionDrivenOptions exact_options() {
+    fem::VisionDrivenOptions o;
+    o.single_precision = false;
+    return o;
+  }
   fem::VisionDrivenSolver driven_;
   std::vector<int> tracked_;
   int contact_nodes_;
@@ -305,7 +277,7 @@ class FemVisionStage final : public haptic::ModelStage {
   std::vector<Eigen::Vector3d> rest_, positions_;
   Eigen::MatrixX3d d_;
   std::vector<int> contact_;
-  LocalModelCache cache_;
+  fem::ContactCondenser condenser_;
   std::uint64_t flagged_ = 0;
 };
 

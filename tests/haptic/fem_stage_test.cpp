@@ -76,7 +76,7 @@ TEST(FemStage, CachedStiffnessIsTheStiffnessOfAFreshLocalModel) {
   fb.stylus = {6, 4, 1};
   ContactModel out;
   for (int k = 0; k < 3; ++k) stage.refresh(0.1 + k / 30.0, fb, k + 1, out);  // same set: cached
-  EXPECT_GE(stage.cache().hits(), 2u);
+  EXPECT_GE(stage.condenser().hits(), 2u);
   const fem::LocalModel fresh =
       fem::make_local_model(stage.model(), stage.state(), stage.contact(), stage.loads(), out.local.time);
   const int n = 3 * fresh.count;
