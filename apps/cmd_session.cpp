@@ -36,6 +36,7 @@ struct SessionArgs {
   double beat_amplitude = 1.5;
   int supersample = 2;
   bool no_pin = false;
+  bool no_probe = false;
 };
 
 void run(const SessionArgs& args) {
@@ -106,6 +107,7 @@ void run(const SessionArgs& args) {
   cfg.servo.spin_time = args.spin_us * 1e-6;
   cfg.servo.log_capacity = 1 << 15;
   cfg.pin_cpus = !args.no_pin;
+  cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
   cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
   cfg.log = args.log;
@@ -178,6 +180,8 @@ const Command command(60, [](CLI::App& root) {
                   "watchdog; the last good model stays in force)");
   cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
   cmd->add_flag("--no-pin", args->no_pin, "Do not pin the servo thread to its own CPU");
+  cmd->add_flag("--no-stall-probe", args->no_probe,
+                "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
   cmd->add_option("--vision", args->vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
       ->capture_default_str();
   cmd->add_option("--left", args->left, "Recorded left images: printf pattern, glob or video");

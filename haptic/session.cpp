@@ -87,6 +87,10 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"servo_runqueue_ms\": " << s.servo_runqueue_ms << ",\n"
       << "  \"servo_involuntary_switches\": " << s.servo_involuntary_switches << ",\n"
       << "  \"steal_fraction\": " << s.steal_fraction << ",\n"
+      << "  \"probe_stalls\": " << s.probe_stalls << ",\n"
+      << "  \"probe_stall_ms_max\": " << s.probe_stall_ms_max << ",\n"
+      << "  \"late_in_cpu_stall\": " << s.late_in_cpu_stall << ",\n"
+      << "  \"missed_in_cpu_stall\": " << s.missed_in_cpu_stall << ",\n"
       << "  \"missed_note\": " << str(s.missed_reason) << "\n}\n";
   if (!out.flush()) throw std::runtime_error(file.string() + ": write failed");
 }

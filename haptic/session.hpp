@@ -34,6 +34,10 @@ struct SessionConfig {
   double dropout_start = -1;  // s; frames in [start, start + length) are flagged invalid
   double dropout_length = 0;  // s
   bool pin_cpus = true;       // servo thread on the last CPU, the other threads on the rest (>= 2 CPUs)
+  // An idle spinner (SCHED_IDLE, on the servo thread's CPU) that records when that CPU stopped
+  // running it: a late tick during such a stall was not the loop's fault (hypervisor, kernel). It
+  // also keeps the virtual CPU from halting between ticks. Uses only CPU time nothing else wants.
+  bool stall_probe = true;
 };
 
 struct SessionSummary {
@@ -54,7 +58,12 @@ struct SessionSummary {
   double servo_runqueue_ms = -1;  // time the servo thread waited runnable for a CPU (schedstat)
   double steal_fraction = -1;     // hypervisor steal over the session, of all CPU time (/proc/stat)
   std::uint64_t servo_involuntary_switches = 0;  // preemptions of the servo thread
-  std::string missed_reason;                     // filled from the figures above
+  // The idle spinner's view: stalls over 0.5 ms of the servo CPU, and how many late and missed
+  // ticks fell into one (-1: no probe).
+  std::int64_t probe_stalls = -1;
+  double probe_stall_ms_max = 0;
+  std::int64_t late_in_cpu_stall = -1, missed_in_cpu_stall = -1;
+  std::string missed_reason;  // filled from the figures above
 };
 
 // Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to

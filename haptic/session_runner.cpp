@@ -160,6 +160,18 @@ struct SessionRunner::Impl {
   std::uint64_t nivcsw = 0;
   std::vector<int> worker_cpus;
 
+  // Stall probe (its thread) and the servo's late/missed windows (the logger thread).
+  struct Window {
+    double begin, end;
+    bool missed;
+  };
+  std::vector<std::pair<double, double>> probe_gaps;  // [begin, end) s, session clock
+  std::uint64_t probe_gaps_dropped = 0;
+  std::vector<Window> servo_windows;
+  std::thread probe_thread;
+  bool probe_ran = false;
+  std::atomic<bool> probe_stop{false};
+
   std::mutex error_mutex;
   std::exception_ptr error;
   std::thread vision_thread, model_thread, servo_thread, logger_thread;
@@ -256,6 +268,26 @@ void SessionRunner::start() {
   const double epoch = s.epoch;
   const double duration = cfg.duration > 0 ? cfg.duration : 24 * 3600.0;
 
+  if (cfg.stall_probe && servo_cpu >= 0) {  // meaningful only on the servo thread's own CPU
+    s.probe_gaps.reserve(1 << 17);
+    s.probe_ran = true;
+    s.probe_thread = std::thread([&s, servo_cpu, epoch] {
+      pin_to({servo_cpu});
+      sched_param p{};
+      pthread_setschedparam(pthread_self(), SCHED_IDLE, &p);  // runs only when the CPU is idle
+      double prev = monotonic_seconds();
+      while (!s.probe_stop.load(std::memory_order_relaxed)) {
+        const double now = monotonic_seconds();
+        if (now - prev > 0.5e-3) {
+          if (s.probe_gaps.size() < s.probe_gaps.capacity())
+            s.probe_gaps.emplace_back(prev - epoch, now - epoch);
+          else
+            ++s.probe_gaps_dropped;
+        }
+        prev = now;
+      }
+    });
+  }
   s.servo_thread = std::thread([this, &s, servo, servo_cpu, duration] {
     if (servo_cpu >= 0) {
       char text[160];
@@ -354,7 +386,8 @@ void SessionRunner::start() {
     }
   });
 
-  s.logger_thread = std::thread([this, &s, epoch] {
+  const double spin = servo.spin_time;
+  s.logger_thread = std::thread([this, &s, epoch, spin] {
     pin_to(s.worker_cpus);
     ViewStatus status;
     double prev_start = -1;
@@ -367,8 +400,14 @@ void SessionRunner::start() {
         s.contact_ticks += x.contact ? 1 : 0;
         if (s.log) write_csv_row(s.log, x);
         const double started = x.time + x.lateness_us * 1e-6;
-        if (std::abs(x.lateness_us) > 200) ++status.late;
-        if (prev_start >= 0 && started - prev_start > 2e-3) ++status.missed;
+        if (std::abs(x.lateness_us) > 200) {
+          ++status.late;
+          s.servo_windows.push_back({x.time - spin, started, false});
+        }
+        if (prev_start >= 0 && started - prev_start > 2e-3) {
+          ++status.missed;
+          s.servo_windows.push_back({prev_start, started, true});
+        }
         prev_start = started;
         ++status.ticks;
         status.last = x;
@@ -447,6 +486,8 @@ SessionSummary SessionRunner::wait() {
     s.vision_thread.join();
     s.model_thread.join();
     s.logger_thread.join();
+    s.probe_stop = true;
+    if (s.probe_thread.joinable()) s.probe_thread.join();
     s.joined = true;
     s.device.close();
     if (s.memory_locked) munlockall();
@@ -474,19 +515,43 @@ SessionSummary SessionRunner::wait() {
     if (s.have_jiffies && cpu_jiffies(steal1, total1) && total1 > s.total0)
       r.steal_fraction = (steal1 - s.steal0) / (total1 - s.total0);
     const TimingStats& t = r.timing;
+    if (s.probe_ran) {
+      r.probe_stalls = static_cast<std::int64_t>(s.probe_gaps.size() + s.probe_gaps_dropped);
+      for (const auto& [b, e] : s.probe_gaps)
+        r.probe_stall_ms_max = std::max(r.probe_stall_ms_max, (e - b) * 1e3);
+      // A window counts as a CPU stall when the spinner was off the CPU for at least half of it.
+      r.late_in_cpu_stall = r.missed_in_cpu_stall = 0;
+      std::size_t g = 0;
+      for (const Impl::Window& w : s.servo_windows) {
+        while (g < s.probe_gaps.size() && s.probe_gaps[g].second < w.begin) ++g;
+        double covered = 0;
+        for (std::size_t h = g; h < s.probe_gaps.size() && s.probe_gaps[h].first < w.end; ++h)
+          covered += std::max(
+              0.0, std::min(w.end, s.probe_gaps[h].second) - std::max(w.begin, s.probe_gaps[h].first));
+        if (covered >= 0.5 * (w.end - w.begin)) ++(w.missed ? r.missed_in_cpu_stall : r.late_in_cpu_stall);
+      }
+    }
     if (t.ticks_missed == 0 && t.ticks_late == 0) {
       r.missed_reason = "no tick late or missed";
     } else {
-      char why[512];
-      std::snprintf(why, sizeof why,
-                    "%llu late, %llu missed (period over 2 ms, longest %.0f us): the servo thread's compute "
-                    "p99.9 is %.1f us, so the time was lost outside the loop's code: it waited %.1f ms "
-                    "runnable on a run queue (%llu preemptions; %s, %s) and the hypervisor stole %.1f %% of "
-                    "all CPU time during the session",
-                    static_cast<unsigned long long>(t.ticks_late),
-                    static_cast<unsigned long long>(t.ticks_missed), t.period_us_max, t.compute_us_p999,
-                    r.servo_runqueue_ms, static_cast<unsigned long long>(r.servo_involuntary_switches),
-                    t.scheduling.c_str(), r.servo_cpu.c_str(), 100 * std::max(0.0, r.steal_fraction));
+      char why[1024];
+      const int n = std::snprintf(
+          why, sizeof why,
+          "%llu late, %llu missed (period over 2 ms, longest %.0f us): the servo thread's compute p99.9 is "
+          "%.1f us, so the time was lost outside the loop's code: it waited %.1f ms runnable on a run queue "
+          "(%llu preemptions; %s, %s); /proc/stat steal %.1f %% of all CPU time",
+          static_cast<unsigned long long>(t.ticks_late), static_cast<unsigned long long>(t.ticks_missed),
+          t.period_us_max, t.compute_us_p999, r.servo_runqueue_ms,
+          static_cast<unsigned long long>(r.servo_involuntary_switches), t.scheduling.c_str(),
+          r.servo_cpu.c_str(), 100 * std::max(0.0, r.steal_fraction));
+      if (r.probe_stalls >= 0 && n > 0 && n < static_cast<int>(sizeof why))
+        std::snprintf(
+            why + n, sizeof why - static_cast<std::size_t>(n),
+            "; an idle spinner on the servo CPU was itself stopped during %lld of the late and %lld of "
+            "the missed ticks (the CPU was taken from every thread of ours: hypervisor or kernel; %lld "
+            "spinner stalls over 0.5 ms, longest %.1f ms)",
+            static_cast<long long>(r.late_in_cpu_stall), static_cast<long long>(r.missed_in_cpu_stall),
+            static_cast<long long>(r.probe_stalls), r.probe_stall_ms_max);
       r.missed_reason = why;
     }
     if (s.log && !s.log.flush()) throw std::runtime_error(s.cfg.log.string() + ": write failed");

@@ -1,5 +1,6 @@
 // The real-time loop (short runs, robust properties only: zero allocations, counts, safety) and
 // the coupled stability of the simulated PHANToM on the membrane (deterministic, simulated time).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -416,6 +417,11 @@ TEST(SessionRunner, ShortBackgroundSessionServesSnapshotsAndStops) {
   EXPECT_GE(s.frames, 40u);
   EXPECT_EQ(s.timing.nonfinite, 0u);
   EXPECT_FALSE(s.missed_reason.empty());
+  if (std::thread::hardware_concurrency() >= 2) {  // pinned: the idle spinner ran on the servo CPU
+    EXPECT_GE(s.probe_stalls, 0);
+    EXPECT_LE(s.late_in_cpu_stall, static_cast<std::int64_t>(s.timing.ticks_late));
+    EXPECT_THAT(s.servo_cpu, ::testing::HasSubstr("pinned"));
+  }
 }
 
 TEST(SessionRunner, AFailingFrameSourceEndsTheSessionAndIsReported) {
