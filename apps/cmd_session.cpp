@@ -41,14 +41,21 @@ struct SessionArgs {
 
 void run(const SessionArgs& args) {
   const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  if (scene.kind != mesh::SceneKind::membrane)
-    throw std::invalid_argument(scene.source.string() +
-                                ": session drives the membrane's clamp by a scripted beat; the heart patch "
-                                "needs the vision/twin stages, not merged yet");
+  const bool heart = scene.kind == mesh::SceneKind::heart_patch;
+  if (heart && args.vision != "twin")
+    throw std::invalid_argument("--vision '" + args.vision +
+                                "': the heart patch runs on the twin's beating heart "
+                                "(--vision twin) only");
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
   if (args.device == "phantom-sim") {
-    device = std::make_unique<haptic::SimulatedPhantom>(haptic::press_cycle(4, 3), period);
+    // On the heart patch the hand presses the dome near its top (z = dome height at rest).
+    const double z0 =
+        scene.kind == mesh::SceneKind::heart_patch
+            ? scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
+                                              9.0 / (0.25 * scene.heart.width * scene.heart.width)))
+            : 0.0;
+    device = std::make_unique<haptic::SimulatedPhantom>(haptic::press_cycle(4, 3, z0), period);
   } else if (args.device.rfind("scripted:", 0) == 0) {
     const std::string file = args.device.substr(9);
     device = std::make_unique<haptic::ScriptedDevice>(
@@ -61,7 +68,27 @@ void run(const SessionArgs& args) {
                          scene.membrane.thickness};
   std::unique_ptr<haptic::ModelStage> stage;
   std::unique_ptr<haptic::FrameSource> frames;
-  if (args.vision == "twin" || args.vision == "recorded") {
+  if (heart) {
+    if (args.model != "fem")
+      throw std::invalid_argument("--model '" + args.model + "': the heart patch is fem only");
+    const std::string rig_file = args.rig.empty() ? scene.rig.string() : args.rig;
+    if (rig_file.empty()) throw std::invalid_argument("--rig: no rig file given and the scene names none");
+    const vision::StereoRig rig = vision::read_rig(rig_file);
+    std::cerr << "session: meshing the heart patch...\n";
+    const mesh::TetMesh tets = mesh::make_mesh(scene);
+    const std::vector<int>& tracked = tets.set("tracked");
+    std::vector<Eigen::Vector2d> uv;
+    for (int n : tracked) uv.emplace_back(tets.nodes(n, 0), tets.nodes(n, 1));
+    std::vector<Eigen::Vector2d> seeds;
+    StereoLoop loop = render_beating_heart(scene, rig, args.twin_frames, scene.rates.camera, args.supersample,
+                                           uv, seeds, &std::cerr);
+    std::cerr << "session: precomputing the vision-driven FEM (superposition over " << tracked.size()
+              << " tracked nodes)...\n";
+    frames = std::make_unique<SsdTrackedFrames>(rig, std::move(seeds), std::move(loop));
+    stage = std::make_unique<FemVisionStage>(
+        tets, scene.material, tets.set("base"), tracked, args.contact_nodes,
+        "heart patch, base held, " + std::to_string(tracked.size()) + " tracked surface points");
+  } else if (args.vision == "twin" || args.vision == "recorded") {
     if (args.model != "fem")
       throw std::invalid_argument("--model '" + args.model +
                                   "': vision drives the fem model only (use --vision "

@@ -17,11 +17,14 @@
 
 #include "haptic/frame_source.hpp"
 #include "mesh/scene.hpp"
+#include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
 #include "vision/rig.hpp"
 #include "vision/sequence.hpp"
+#include "vision/ssd_tracker.hpp"
 #include "vision/twin.hpp"
+#include "vision/twin_heart.hpp"
 #include "vision/twin_membrane.hpp"
 
 namespace beatsim::app {
@@ -107,6 +110,95 @@ inline StereoLoop read_recorded_frames(const std::string& left, const std::strin
       "recorded frames: " + seq.describe() + ", " + std::to_string(loop.frames.size()) + " frames looped";
   return loop;
 }
+
+// The twin's beating heart patch (vision::BeatingMotion: the cardiac waveform with its rise and
+// bulge; respiration off so one beat of `frames` frames loops seamlessly), pre-rendered once.
+// Also returns, through seeds, where the material points uv project in the first left image.
+inline StereoLoop render_beating_heart(const mesh::Scene& scene, const vision::StereoRig& rig, int frames,
+                                       double camera_rate, int supersample,
+                                       const std::vector<Eigen::Vector2d>& uv,
+                                       std::vector<Eigen::Vector2d>& seeds, std::ostream* progress) {
+  if (frames < 2 || frames > 2000) throw std::invalid_argument("--twin-frames: must lie in 2..2000");
+  const vision::HeartPatchShape shape{scene.heart.length, scene.heart.width, scene.heart.dome_height};
+  const auto texture = std::make_shared<const vision::HeartTexture>(shape, 7);
+  vision::BeatingMotion beat;
+  beat.heart_rate = camera_rate / frames;
+  beat.respiration_amplitude = 0;
+  vision::Imaging imaging;
+  imaging.supersample = supersample;
+  const vision::TwinRenderer renderer(rig, imaging);
+  StereoLoop loop;
+  for (int k = 0; k < frames; ++k) {
+    const vision::HeartSurface surface(texture, beat.state(shape, k / camera_rate));
+    if (k == 0) {
+      seeds.clear();
+      for (const Eigen::Vector2d& p : uv)
+        seeds.push_back(vision::project(rig.left, vision::world_to_left(rig, surface.position(p))));
+    }
+    const auto seed = static_cast<std::uint64_t>(5000 + k);
+    loop.frames.push_back(renderer.render(surface, seed));
+    if (progress)
+      *progress << "\rsession: rendering the twin's beating heart, frame " << k + 1 << " / " << frames
+                << std::flush;
+  }
+  if (progress) *progress << "\n";
+  char what[200];
+  std::snprintf(
+      what, sizeof what,
+      "twin: heart patch beating at %.2f Hz (bulge %.1f mm, rise %.1f mm, no respiration), a loop of %d "
+      "pre-rendered frames",
+      beat.heart_rate, beat.beat_amplitude, beat.beat_lift, frames);
+  loop.what = what;
+  return loop;
+}
+
+// The SSD correlation tracker (paper 3.4), one per tracked point, seeded at the given pixels of the
+// first left image, on the frames of a loop.
+class SsdTrackedFrames final : public haptic::FrameSource {
+ public:
+  SsdTrackedFrames(const vision::StereoRig& rig, std::vector<Eigen::Vector2d> seeds, StereoLoop loop,
+                   double min_valid_fraction = 0.5)
+      : rig_(rig),
+        rect_(std::make_unique<vision::Rectifier>(rig_)),
+        seeds_(std::move(seeds)),
+        loop_(std::move(loop)),
+        min_valid_fraction_(min_valid_fraction) {
+    if (loop_.frames.empty()) throw std::invalid_argument("session: no stereo frames to track");
+    for (std::size_t i = 0; i < seeds_.size(); ++i)
+      trackers_.push_back(std::make_unique<vision::SsdTracker>(*rect_));
+  }
+  void track(std::uint64_t k, double t, haptic::TrackedFrame& frame) override {
+    const vision::StereoImages& img = loop_.frames[static_cast<std::size_t>(k % loop_.frames.size())];
+    frame.time = t;
+    frame.sequence = k;
+    frame.points.resize(seeds_.size());
+    frame.point_valid.resize(seeds_.size());
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < seeds_.size(); ++i) {
+      const vision::TrackedPoint& p = started_ ? trackers_[i]->track(img.left, img.right)
+                                               : trackers_[i]->init(img.left, img.right, seeds_[i]);
+      const bool ok = p.valid && p.world.allFinite();
+      frame.points[i] = ok ? p.world : Eigen::Vector3d::Zero();
+      frame.point_valid[i] = ok ? 1 : 0;
+      valid += ok;
+    }
+    started_ = true;
+    frame.valid = static_cast<double>(valid) >= min_valid_fraction_ * static_cast<double>(seeds_.size());
+  }
+  std::string name() const override {
+    return "SSD tracker (" + std::to_string(seeds_.size()) + " points) + triangulation on " + loop_.what +
+           ", at the camera rate";
+  }
+
+ private:
+  vision::StereoRig rig_;
+  std::unique_ptr<vision::Rectifier> rect_;
+  std::vector<Eigen::Vector2d> seeds_;
+  StereoLoop loop_;
+  double min_valid_fraction_;
+  std::vector<std::unique_ptr<vision::SsdTracker>> trackers_;
+  bool started_ = false;
+};
 
 // The real dot tracker on the frames of a loop, frame k of the session = loop frame k mod N.
 class DotTrackedFrames final : public haptic::FrameSource {

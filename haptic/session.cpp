@@ -9,8 +9,8 @@
 
 namespace beatsim::haptic {
 
-Trajectory press_cycle(double x0, double y0) {
-  return [x0, y0](double t) {
+Trajectory press_cycle(double x0, double y0, double z0) {
+  return [x0, y0, z0](double t) {
     const double c = std::fmod(t, 4.0);
     double z = 8, x = x0;
     if (c < 1) {
@@ -21,7 +21,7 @@ Trajectory press_cycle(double x0, double y0) {
     } else {
       z = -4 + 12 * (c - 3);
     }
-    return Eigen::Vector3d(x, y0, z);
+    return Eigen::Vector3d(x, y0, z0 + z);
   };
 }
 

@@ -76,8 +76,9 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
 // force_max_N and the rest).
 void write_summary_json(const SessionSummary& summary, const std::filesystem::path& file);
 
-// The hand of the simulated PHANToM in a session: from 8 mm above (x0, y0), press 4 mm into the
-// surface, slide 10 mm along x and back, release; every 4 s.
-Trajectory press_cycle(double x0, double y0);
+// The hand of the simulated PHANToM in a session: from 8 mm above (x0, y0, z0) (z0: the surface
+// height there at rest), press 4 mm into the surface, slide 10 mm along x and back, release; every
+// 4 s.
+Trajectory press_cycle(double x0, double y0, double z0 = 0);
 
 }  // namespace beatsim::haptic

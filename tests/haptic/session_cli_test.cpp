@@ -99,6 +99,30 @@ TEST(SessionCli, RealVisionOnTheTwinDrivesTheFemAndADropOutKeepsTheLastGoodModel
   EXPECT_GT(number("force_max_N"), 0.1);
 }
 
+TEST(SessionCli, HeartPatchRunsOnTheTwinsBeatingHeartWithTheSsdTracker) {
+  const auto dir = scratch_dir("session_cli_heart");
+  const auto r =
+      run_beatsim("session --scene heart_patch --twin-frames 8 --supersample 1 --duration 2 --summary '" +
+                  (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = slurp(dir / "s.json");
+  SCOPED_TRACE(json);
+  auto number = [&](const std::string& key) {
+    const auto pos = json.find("\"" + key + "\": ");
+    return pos == std::string::npos ? -1.0 : std::stod(json.substr(pos + key.size() + 4));
+  };
+  EXPECT_THAT(json, HasSubstr("SSD tracker"));
+  EXPECT_THAT(json, HasSubstr("heart patch, base held"));
+  EXPECT_GE(number("frames"), 40);
+  EXPECT_LE(number("frames_invalid"), 2);
+  EXPECT_GT(number("contact_ticks"), 100);  // the hand pressed the dome
+  EXPECT_EQ(number("nonfinite_forces"), 0);
+  // Only the twin drives the heart: scripted motion is refused, naming the option.
+  const auto bad = run_beatsim("session --scene heart_patch --vision scripted --duration 1");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--vision"));
+}
+
 TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   auto r = run_beatsim("session --device wand --duration 1");
   EXPECT_EQ(r.exit_code, 2);
