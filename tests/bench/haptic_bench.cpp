@@ -4,10 +4,14 @@
 
 #include <numbers>
 
+#include "apps/fem_stage.hpp"
+#include "apps/vision_stage.hpp"
 #include "haptic/collision.hpp"
 #include "haptic/collision_paper.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/synthetic_membrane.hpp"
+#include "mesh/make_mesh.hpp"
+#include "vision/rig.hpp"
 
 namespace beatsim::haptic {
 namespace {
@@ -115,6 +119,86 @@ void BM_ModelRefreshSynthetic(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ModelRefreshSynthetic)->Unit(benchmark::kMillisecond);
+
+// The session's 30 Hz refresh on the default membrane (3 mm tet10): tracked dots as Dirichlet
+// conditions by superposition, surface update, local model of 6 contact nodes (stiffness cached
+// per set: the stylus stays over the same nodes, as it does while pressing).
+struct DefaultMembrane {
+  mesh::Scene scene = mesh::load_scene("membrane", {});
+  mesh::TetMesh tets = mesh::make_mesh(scene);
+  app::FemVisionStage stage{tets, scene.material, tets.set("clamp"), tets.set("dots"), 6, "bench"};
+  std::vector<haptic::TrackedFrame> frames;
+  DefaultMembrane() {
+    for (int k = 0; k < 8; ++k) {
+      haptic::TrackedFrame f;
+      f.time = k / 30.0;
+      f.valid = true;
+      const auto field = app::beating_bulge(scene.membrane.radius, 1.5, f.time, 30.0 / 8);
+      for (int n : tets.set("dots")) {
+        const Eigen::Vector3d x = tets.nodes.row(n).transpose();
+        f.points.push_back(x + field(x.x(), x.y()));
+        f.point_valid.push_back(1);
+      }
+      frames.push_back(f);
+    }
+  }
+};
+
+DefaultMembrane& default_membrane() {
+  static DefaultMembrane m;
+  return m;
+}
+
+void BM_VisionDrivenRefreshDefaultMembrane(benchmark::State& state) {
+  DefaultMembrane& m = default_membrane();
+  haptic::ContactFeedback fb;
+  fb.stylus = {4, 3, 0.5};
+  haptic::ContactModel out;
+  std::uint64_t k = 0;
+  m.stage.update(m.frames[0], fb, 1, out);
+  for (auto _ : state) {
+    ++k;
+    m.stage.update(m.frames[k % m.frames.size()], fb, k + 1, out);
+    benchmark::DoNotOptimize(out.local.u0.data());
+  }
+  state.counters["nodes"] = m.tets.node_count();
+}
+BENCHMARK(BM_VisionDrivenRefreshDefaultMembrane)->Unit(benchmark::kMillisecond);
+
+// The same when the stylus moves to new contact nodes every refresh (the contact stiffness is
+// computed afresh: fem's sparse compliance solves).
+void BM_VisionDrivenRefreshNewContactSet(benchmark::State& state) {
+  DefaultMembrane& m = default_membrane();
+  haptic::ContactFeedback fb;
+  haptic::ContactModel out;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    ++k;
+    const double a = 0.7 * static_cast<double>(k);
+    fb.stylus = {25 * std::cos(a) * std::fmod(0.37 * static_cast<double>(k), 1.0),
+                 25 * std::sin(a) * std::fmod(0.37 * static_cast<double>(k), 1.0), 0.5};
+    m.stage.update(m.frames[k % m.frames.size()], fb, k + 1, out);
+    benchmark::DoNotOptimize(out.local.stiffness.data());
+  }
+}
+BENCHMARK(BM_VisionDrivenRefreshNewContactSet)->Unit(benchmark::kMillisecond);
+
+// One camera frame of the session's vision stage: the dot tracker + triangulation on a stereo
+// pair of the twin's beating membrane.
+void BM_DotTrackSessionFrame(benchmark::State& state) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {});
+  const vision::StereoRig rig = vision::read_rig(scene.rig);
+  app::DotTrackedFrames source(rig, scene.membrane.dots,
+                               app::render_beating_membrane(scene, rig, 8, 30, 1.5, 2, nullptr));
+  haptic::TrackedFrame f;
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    source.track(k, static_cast<double>(k) / 30, f);
+    ++k;
+    benchmark::DoNotOptimize(f.points.data());
+  }
+}
+BENCHMARK(BM_DotTrackSessionFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace beatsim::haptic
