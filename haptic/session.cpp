@@ -9,8 +9,8 @@
 
 namespace beatsim::haptic {
 
-Trajectory press_cycle(double x0, double y0) {
-  return [x0, y0](double t) {
+Trajectory press_cycle(double x0, double y0, double z0) {
+  return [x0, y0, z0](double t) {
     const double c = std::fmod(t, 4.0);
     double z = 8, x = x0;
     if (c < 1) {
@@ -21,7 +21,7 @@ Trajectory press_cycle(double x0, double y0) {
     } else {
       z = -4 + 12 * (c - 3);
     }
-    return Eigen::Vector3d(x, y0, z);
+    return Eigen::Vector3d(x, y0, z0 + z);
   };
 }
 
@@ -87,6 +87,10 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"servo_runqueue_ms\": " << s.servo_runqueue_ms << ",\n"
       << "  \"servo_involuntary_switches\": " << s.servo_involuntary_switches << ",\n"
       << "  \"steal_fraction\": " << s.steal_fraction << ",\n"
+      << "  \"probe_stalls\": " << s.probe_stalls << ",\n"
+      << "  \"probe_stall_ms_max\": " << s.probe_stall_ms_max << ",\n"
+      << "  \"late_in_cpu_stall\": " << s.late_in_cpu_stall << ",\n"
+      << "  \"missed_in_cpu_stall\": " << s.missed_in_cpu_stall << ",\n"
       << "  \"missed_note\": " << str(s.missed_reason) << "\n}\n";
   if (!out.flush()) throw std::runtime_error(file.string() + ": write failed");
 }
