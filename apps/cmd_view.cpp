@@ -1,7 +1,7 @@
 // beatsim view: a live training session on the FEM model, drawn by the VTK viewer. The session
 // (haptic::SessionRunner: vision, FEM and 1 kHz servo threads) runs in the background; the viewer
-// polls its snapshot at <= --fps and updates the surface in place. apps/ only wires: the FEM stage
-// is apps/fem_stage.hpp, the devices are haptic's, the scene is render's.
+// polls its snapshot at <= --fps and updates the surface in place. apps/ only wires: the stages
+// are apps/fem_stage.hpp and apps/vision_stage.hpp, the devices haptic's, the scene render's.
 #ifdef BEATSIM_WITH_VTK
 #include <time.h>
 
@@ -18,6 +18,7 @@
 #include "apps/command.hpp"
 #include "apps/fem_stage.hpp"
 #include "apps/view_frame.hpp"
+#include "apps/vision_stage.hpp"
 #include "fem/roark.hpp"
 #include "haptic/input_device.hpp"
 #include "haptic/scripted_device.hpp"
@@ -29,6 +30,7 @@
 #include "render/interactive_stylus.hpp"
 #include "render/session.hpp"
 #include "render/viewer.hpp"
+#include "vision/rig.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -37,6 +39,7 @@ namespace fs = std::filesystem;
 struct ViewArgs {
   SceneArgs scene;
   std::string device;  // empty: interactive on screen, phantom-sim off screen
+  std::string vision = "twin";
   bool offscreen = false;
   std::string screenshot, frames, record, summary;
   double duration = 4.0;
@@ -99,11 +102,11 @@ void run(const ViewArgs& a) {
   if (a.offscreen && device_name == "interactive")
     throw std::invalid_argument("--device interactive needs a window (drop --offscreen)");
 
+  if (a.vision != "twin" && a.vision != "scripted")
+    throw std::invalid_argument("--vision '" + a.vision + "': expected twin or scripted");
+
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
   mesh::TetMesh m = mesh::make_mesh(scene);
-  // The heart patch is held at its base the way the membrane is held at its rim: the same FEM
-  // stage, clamped at the "base" node set, the base moved by the scripted beat.
-  if (!membrane) m.node_sets["clamp"] = m.set("base");
   const double beat_radius =
       membrane ? scene.membrane.radius : std::min(scene.heart.length, scene.heart.width) / 2;
   double top_z = -1e9;  // the top under the centre: where the scripted hands press
@@ -114,10 +117,48 @@ void run(const ViewArgs& a) {
       if (r < best) best = r, top_z = m.nodes(node, 2);
     }
   }
-  std::cerr << "view: " << scene.name << ", " << m.tet_count() << " tets, " << m.node_count()
-            << " nodes; meshing done, factorising the FEM model...\n";
-  FemMembraneStage stage(std::move(m), scene.material, haptic::beating_rim(beat_radius), a.contact_nodes);
-  const mesh::TetMesh& mesh = stage.model().mesh();
+  std::cerr << "view: " << scene.name << ", " << m.tet_count() << " tets, " << m.node_count() << " nodes\n";
+  // The model stage and its vision, wired as `beatsim session` wires them (apps/fem_stage.hpp,
+  // apps/vision_stage.hpp): the twin's stereo frames tracked at the camera rate drive the FEM
+  // (membrane: dot tracker, clamp held; heart patch: SSD tracker, base held), or with
+  // --vision scripted the FEM's clamp (heart patch: its base) moved by the scripted beat.
+  std::unique_ptr<haptic::ModelStage> stage;
+  std::unique_ptr<haptic::FrameSource> frames;
+  const mesh::TetMesh* model_mesh = nullptr;
+  if (a.vision == "twin") {
+    if (scene.rig.empty())
+      throw std::invalid_argument(scene.source.string() + ": --vision twin needs the scene's rig");
+    const vision::StereoRig rig = vision::read_rig(scene.rig.string());
+    std::unique_ptr<FemVisionStage> fem;
+    if (membrane) {
+      StereoLoop loop = render_beating_membrane(scene, rig, 25, scene.rates.camera, 1.5, 2,
+                                                &std::cerr);  // session's defaults
+      const std::vector<int>& dots = m.set("dots");
+      frames = std::make_unique<DotTrackedFrames>(rig, scene.membrane.dots, std::move(loop));
+      fem =
+          std::make_unique<FemVisionStage>(m, scene.material, m.set("clamp"), dots, a.contact_nodes,
+                                           "membrane, clamp held, " + std::to_string(dots.size()) + " dots");
+    } else {
+      const std::vector<int>& tracked = m.set("tracked");
+      std::vector<Eigen::Vector2d> uv, seeds;
+      for (int n : tracked) uv.emplace_back(m.nodes(n, 0), m.nodes(n, 1));
+      StereoLoop loop = render_beating_heart(scene, rig, 25, scene.rates.camera, 2, uv, seeds, &std::cerr);
+      frames = std::make_unique<SsdTrackedFrames>(rig, std::move(seeds), std::move(loop));
+      fem = std::make_unique<FemVisionStage>(
+          m, scene.material, m.set("base"), tracked, a.contact_nodes,
+          "heart patch, base held, " + std::to_string(tracked.size()) + " tracked surface points");
+    }
+    model_mesh = &fem->solver().model().mesh();
+    stage = std::move(fem);
+  } else {
+    // The heart patch is held at its base the way the membrane is held at its rim.
+    if (!membrane) m.node_sets["clamp"] = m.set("base");
+    auto fem = std::make_unique<FemMembraneStage>(std::move(m), scene.material,
+                                                  haptic::beating_rim(beat_radius), a.contact_nodes);
+    model_mesh = &fem->model().mesh();
+    stage = std::move(fem);
+  }
+  const mesh::TetMesh& mesh = *model_mesh;
 
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
@@ -152,21 +193,22 @@ void run(const ViewArgs& a) {
   const std::map<std::string, std::string> meta{{"scene", scene.name},
                                                 {"safe_force_N", std::to_string(a.safe_limit)},
                                                 {"device", device_name},
-                                                {"model", stage.name()},
+                                                {"model", stage->name()},
                                                 {"force_model", "FEM (Norton local model, 1 kHz)"}};
   // Off screen, a recording's samples are the servo loop's own 1 kHz per-tick log.
   if (a.offscreen && !a.record.empty()) {
     fs::create_directories(a.record);
     cfg.log = fs::path(a.record) / "session.csv";
   }
-  haptic::SessionRunner runner(*device, stage, cfg, nullptr, &std::cerr);
+  haptic::SessionRunner runner(*device, *stage, cfg, frames.get(), &std::cerr);
   if (input) input->set_pose(Eigen::Vector3d(0, 0, top_z + 10));
   runner.start();
   haptic::SessionSnapshot snap;
   while (!runner.snapshot(snap) || snap.surface.empty())
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ViewFrame frame(mesh, snap, scene);
-  std::cerr << "view: " << device->name() << " on " << stage.name() << "; surface "
+  std::cerr << "view: " << device->name() << " on " << stage->name()
+            << "; vision: " << (frames ? frames->name() : std::string("none (scripted beat)")) << "; surface "
             << frame.rest.vertices.rows() << " vertices, " << frame.rest.triangles.rows() << " triangles\n";
 
   render::ViewerOptions opt;
@@ -319,26 +361,30 @@ const Command command(60, [](CLI::App& root) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* cmd = root.add_subcommand(
       "view",
-      "A live training session on the FEM model, drawn by VTK: the session (vision stand-in at the\n"
-      "camera rate, the FEM stage of apps/fem_stage.hpp at the FEM rate, the 1 kHz haptic loop) runs\n"
-      "in the background and the scene's top surface is redrawn in place at <= --fps, coloured by\n"
-      "displacement magnitude (mm) with a scalar bar; the stylus, its proxy and the force (N) as an\n"
-      "arrow; dots (white; red = hidden by the stylus); the heads-up line shows the measured vision\n"
-      "fps, FEM Hz, haptic Hz and the force, and a warning above --safe-limit. The membrane is clamped\n"
-      "at its rim, the heart patch at its base, both moved by the scripted beat (1.2 Hz).\n"
+      "A live training session on the FEM model, drawn by VTK. The session runs in the background\n"
+      "(as `beatsim session`): the digital twin's beating tissue seen by the stereo rig and tracked at\n"
+      "the camera rate (membrane: dots, clamp held; heart patch: SSD, base held) drives the FEM\n"
+      "(apps/fem_stage.hpp), whose local model the 1 kHz haptic loop renders; --vision scripted skips\n"
+      "the twin and moves the clamp (heart patch: base) by a scripted beat. The FEM surface is redrawn\n"
+      "in place at <= --fps, coloured by displacement magnitude (mm) with a scalar bar; tracked dots\n"
+      "(white; red = lost), the stylus, its proxy and the force (N) as an arrow; the heads-up line\n"
+      "shows the measured vision fps, FEM Hz, haptic Hz and the force; a warning above --safe-limit.\n"
       "On screen the stylus is yours (--device interactive): arrows, a/z and Ctrl+drag move it;\n"
       "space pauses the view, r resets the stylus, c shows the paper's 3-node collision test instead\n"
       "of the loop's robust proxy, f shows the Roark oracle (eq. 4.1 from the proxy depth) instead of\n"
-      "the FEM force, v records a session (see beatsim replay/report), q quits.\n"
-      "Off screen (under xvfb-run) a device drives it for --duration s: phantom-sim (a simulated\n"
-      "PHANToM pressing every 4 s) or scripted:FILE (CSV t_s,x_mm,y_mm,z_mm); --screenshot, PNG\n"
-      "--frames, --record (1 kHz samples, surface series), --summary (frame ms p50/p99 JSON).\n"
-      "A coarse mesh keeps the FEM at its rate: --set mesh.edge_length=8.\n"
-      "Example: xvfb-run -a beatsim view --scene membrane --set mesh.edge_length=8 --offscreen "
-      "--screenshot view.png");
+      "the FEM force (both display only: the loop keeps rendering the FEM), v records a session (see\n"
+      "beatsim replay/report), q quits. Off screen (under xvfb-run) a device drives it for --duration\n"
+      "s: phantom-sim (a simulated PHANToM pressing every 4 s) or scripted:FILE (CSV t_s,x_mm,y_mm,z_mm);\n"
+      "--screenshot, PNG --frames, --record (the loop's 1 kHz log, surface and dot series), --summary\n"
+      "(frame ms p50/p99 and session figures, JSON). The twin renders its frames first (~10 s).\n"
+      "Example: xvfb-run -a beatsim view --scene heart_patch --offscreen --screenshot view.png");
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device,
                   "interactive (default on screen), phantom-sim (default off screen) or scripted:FILE");
+  cmd->add_option("--vision", args->vision,
+                  "twin: the digital twin's beating tissue, tracked (dots / SSD), drives the FEM; scripted: "
+                  "the FEM's clamp (heart patch: base) moved by a scripted beat, no vision (fast start)")
+      ->capture_default_str();
   cmd->add_flag("--offscreen", args->offscreen, "Render without a window (a device drives the stylus)");
   cmd->add_option("--screenshot", args->screenshot, "PNG of the frame at --time (off screen)");
   cmd->add_option("--frames", args->frames, "Directory for a PNG sequence frame_000000.png ... (off screen)");

@@ -1,6 +1,7 @@
 // apps/view_frame.hpp
 // The wiring between a session snapshot (haptic::SessionSnapshot) and the viewer's plain values
-// (render::Surface, positions, |u|, dots, the tool) for `beatsim view`, with the two display
+// (render::Surface, positions, |u|, dots: the tracker's points when vision drives the session, else
+// the dot nodes of the FEM surface, and the tool) for `beatsim view`, with the two display
 // toggles: the paper's collision test (haptic/collision_paper.hpp, on the 31 dots and 16 rim
 // nodes) instead of the servo loop's god object, and the Roark oracle (paper eq. 4.1 from the
 // proxy depth) instead of the FEM force. Header-only so that a test drives the very same code.
@@ -85,12 +86,25 @@ struct ViewFrame {
       positions.row(v) = p.transpose();
       magnitude(v) = (p - rest.vertices.row(v).transpose()).norm();
     }
-    for (std::size_t i = 0; i < dot_vertex.size(); ++i) {
-      const auto d = static_cast<Eigen::Index>(i);
-      dots.row(d) = positions.row(dot_vertex[i]);
-      // A dot under the instrument (within 4 mm in plan of the tip: the shaft rises from there
-      // towards the cameras, at any depth) is hidden from them: marked lost, as the tracker would.
-      valid[i] = (dots.row(d).head<2>() - s.stylus.head<2>().transpose()).norm() >= 4;
+    if (!s.tracked.empty()) {
+      // The tracker's own points and validity (vision drives the FEM).
+      if (dots.rows() != static_cast<Eigen::Index>(s.tracked.size())) {
+        dots.resize(static_cast<Eigen::Index>(s.tracked.size()), 3);
+        valid.resize(s.tracked.size());
+      }
+      for (std::size_t i = 0; i < s.tracked.size(); ++i) {
+        dots.row(static_cast<Eigen::Index>(i)) = s.tracked[i].transpose();
+        valid[i] = i < s.tracked_valid.size() ? s.tracked_valid[i] : 0;
+      }
+    } else {
+      for (std::size_t i = 0; i < dot_vertex.size(); ++i) {
+        const auto d = static_cast<Eigen::Index>(i);
+        dots.row(d) = positions.row(dot_vertex[i]);
+        // No tracker (scripted motion): a dot under the instrument (within 4 mm in plan of the
+        // tip: the shaft rises from there towards the cameras, at any depth) is marked lost, as
+        // a tracker would lose it.
+        valid[i] = (dots.row(d).head<2>() - s.stylus.head<2>().transpose()).norm() >= 4;
+      }
     }
     render::ToolState tool{true, s.stylus, s.proxy, s.force, s.contact};
     if (paper) {

@@ -44,11 +44,13 @@ std::vector<double> csv_column(const fs::path& file, const std::string& name) {
   return v;
 }
 
-const std::string kCoarse = " --scene membrane --set mesh.edge_length=8 --no-realtime ";
+// The scripted beat (no twin to render first) on a coarse membrane: a quick session.
+const std::string kCoarse = " --scene membrane --set mesh.edge_length=8 --vision scripted --no-realtime ";
 
 TEST(RenderCli, ViewRunsTheFemSessionAndShowsTheSurface) {
   const fs::path dir = test::scratch_dir("cli_view_shot");
-  const auto r = run_beatsim("view" + kCoarse +
+  // The whole pipeline: the twin's membrane, tracked dots driving the FEM, the haptic loop.
+  const auto r = run_beatsim(std::string("view --scene membrane --set mesh.edge_length=8 --no-realtime ") +
                              "--offscreen --width 400 --height 300 --duration 1.2 --device scripted:'" +
                              press_file(dir, "press", 3).string() + "' --time 0.9 --screenshot '" +
                              (dir / "v.png").string() + "' --summary '" + (dir / "s.json").string() + "'");
@@ -63,7 +65,8 @@ TEST(RenderCli, ViewRunsTheFemSessionAndShowsTheSurface) {
   for (const char* key : {"\"frame_ms_p50\"", "\"frame_ms_p99\"", "\"fem_solves\"", "\"haptic_ticks\""})
     EXPECT_NE(js.find(key), std::string::npos) << key;
   EXPECT_NE(r.out.find("frame ms p50"), std::string::npos) << r.out;
-  EXPECT_NE(r.err.find("FemModel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("driven by vision"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dot tracker"), std::string::npos) << r.err;
 }
 
 TEST(RenderCli, ViewRunsTheHeartPatchHeldAtItsBase) {
@@ -76,7 +79,8 @@ TEST(RenderCli, ViewRunsTheHeartPatchHeldAtItsBase) {
   const auto img = test::read_png(dir / "h.png");
   EXPECT_GT(test::distance(img.at(200, 150), kBackground), 60);
   EXPECT_LE(test::distance(img.at(3, 150), kBackground), 6);
-  EXPECT_NE(r.err.find("FemModel"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("base held"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("SSD tracker"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("FEM solves"), std::string::npos) << r.out;
 }
 

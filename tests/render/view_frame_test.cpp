@@ -71,6 +71,17 @@ TEST(ViewFrame, SnapshotBecomesTheViewersValues) {
   }
   EXPECT_EQ(lost, expect_lost);
   EXPECT_GE(lost, 1);  // the centre dot
+  // With vision, the dots are the tracker's points and validity.
+  haptic::SessionSnapshot tracked = f.snap;
+  for (int k = 0; k < 31; ++k) {
+    tracked.tracked.emplace_back(k, -k, 0.5 * k);
+    tracked.tracked_valid.push_back(k != 7);
+  }
+  frame.update(tracked, false, false);
+  ASSERT_EQ(frame.dots.rows(), 31);
+  EXPECT_EQ(frame.dots.row(9), Eigen::RowVector3d(9, -9, 4.5));
+  EXPECT_EQ(std::count(frame.valid.begin(), frame.valid.end(), 0), 1);
+  EXPECT_EQ(frame.valid[7], 0);
   // Toggles off: the loop's own contact, proxy and force.
   EXPECT_EQ(tool.stylus, f.snap.stylus);
   EXPECT_EQ(tool.proxy, f.snap.proxy);
