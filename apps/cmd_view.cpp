@@ -288,7 +288,7 @@ void run(const ViewArgs& a) {
     int recorded = 0;
     auto tick = [&]() {
       if (!runner.running()) return false;
-      input->set_pose(stylus.position(), stylus.buttons());
+      if (input) input->set_pose(stylus.position(), stylus.buttons());  // else a device drives it
       const render::StylusToggles tg = stylus.toggles();
       if (tg.paused) return true;  // the view (and the recording) hold; the session runs on
       const auto t0 = std::chrono::steady_clock::now();
@@ -321,7 +321,7 @@ void run(const ViewArgs& a) {
     viewer.run(
         &stylus, tick,
         [&](const std::string&, render::SessionKey k) {
-          if (k == render::SessionKey::reset) input->set_pose(stylus.position(), stylus.buttons());
+          if (input && k == render::SessionKey::reset) input->set_pose(stylus.position(), stylus.buttons());
         },
         1.0 / a.fps);
     if (rec) rec->close();
