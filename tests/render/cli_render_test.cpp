@@ -94,8 +94,13 @@ TEST(RenderCli, RecordReplayReportRoundTrip) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = run_beatsim("view" + kCoarse +
                   "--offscreen --width 320 --height 240 --duration 1.5 --fps 10 --device scripted:'" +
-                  press_file(dir, "gentle", 0.5).string() + "' --record '" + s2.string() + "'");
+                  press_file(dir, "gentle", 0.5).string() + "' --record '" + s2.string() + "' --frames '" +
+                  (dir / "movie").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // A PNG per frame at the session's times: as many as the surface series has steps.
+  EXPECT_TRUE(fs::exists(dir / "movie" / "frame_000009.png"));
+  const auto movie = static_cast<std::size_t>(std::distance(fs::directory_iterator(dir / "movie"), {}));
+  EXPECT_EQ(movie, read_pvd(s2 / "surface.pvd").size());
 
   // The servo loop's own log: one sample per servo tick (the count the session summary reports),
   // 1 ms apart.
