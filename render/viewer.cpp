@@ -6,7 +6,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkDoubleArray.h>
-#include <vtkGlyph3D.h>
+#include <vtkGlyph3DMapper.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkLineSource.h>
 #include <vtkLookupTable.h>
@@ -162,7 +162,7 @@ struct Viewer::Impl {
   vtkNew<vtkPolyData> dots;
   vtkNew<vtkUnsignedCharArray> dot_valid;
   vtkNew<vtkLookupTable> dot_lut;
-  vtkNew<vtkGlyph3D> dot_glyphs;
+  vtkNew<vtkGlyph3DMapper> dot_mapper;  // instanced spheres: no glyph filter re-runs per frame
   vtkNew<vtkActor> dot_actor;
 
   vtkSmartPointer<vtkActor> tip, proxy;
@@ -230,7 +230,7 @@ struct Viewer::Impl {
     bar->SetHeight(0.7);
     renderer->AddActor2D(bar);
 
-    // Dots: glyphs of a sphere at each tracked point, coloured by validity (0 red, 1 green).
+    // Dots: a sphere instanced at each tracked point, coloured by validity (0 red, 1 white).
     dots->SetPoints(vtkNew<vtkPoints>());
     dot_valid->SetName("valid");
     dots->GetPointData()->SetScalars(dot_valid);
@@ -242,15 +242,15 @@ struct Viewer::Impl {
     dot_src->SetRadius(o.dot_radius_mm);
     dot_src->SetThetaResolution(10);
     dot_src->SetPhiResolution(8);
-    dot_glyphs->SetSourceConnection(dot_src->GetOutputPort());
-    dot_glyphs->SetInputData(dots);
-    dot_glyphs->SetScaleModeToDataScalingOff();
-    dot_glyphs->SetColorModeToColorByScalar();
-    vtkNew<vtkPolyDataMapper> dot_mapper;
-    dot_mapper->SetInputConnection(dot_glyphs->GetOutputPort());
+    dot_mapper->SetSourceConnection(dot_src->GetOutputPort());
+    dot_mapper->SetInputData(dots);
+    dot_mapper->ScalingOff();
+    dot_mapper->OrientOff();
     dot_mapper->SetLookupTable(dot_lut);
     dot_mapper->SetColorModeToMapScalars();  // unsigned char 0/1 are flags, not RGB
+    dot_mapper->SetScalarModeToUsePointData();
     dot_mapper->SetScalarRange(0, 1);
+    dot_mapper->ScalarVisibilityOn();
     dot_actor->SetMapper(dot_mapper);
     dot_actor->VisibilityOff();
     renderer->AddActor(dot_actor);
