@@ -89,6 +89,7 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"steal_fraction\": " << s.steal_fraction << ",\n"
       << "  \"probe_stalls\": " << s.probe_stalls << ",\n"
       << "  \"probe_stall_ms_max\": " << s.probe_stall_ms_max << ",\n"
+      << "  \"probe_stalled_fraction\": " << s.probe_stalled_fraction << ",\n"
       << "  \"late_in_cpu_stall\": " << s.late_in_cpu_stall << ",\n"
       << "  \"missed_in_cpu_stall\": " << s.missed_in_cpu_stall << ",\n"
       << "  \"missed_note\": " << str(s.missed_reason) << "\n}\n";

@@ -62,6 +62,7 @@ struct SessionSummary {
   // ticks fell into one (-1: no probe).
   std::int64_t probe_stalls = -1;
   double probe_stall_ms_max = 0;
+  double probe_stalled_fraction = -1;  // of the session the spinner was off its CPU (the base rate)
   std::int64_t late_in_cpu_stall = -1, missed_in_cpu_stall = -1;
   std::string missed_reason;  // filled from the figures above
 };

@@ -515,12 +515,18 @@ SessionSummary SessionRunner::wait() {
     if (s.have_jiffies && cpu_jiffies(steal1, total1) && total1 > s.total0)
       r.steal_fraction = (steal1 - s.steal0) / (total1 - s.total0);
     const TimingStats& t = r.timing;
+    std::int64_t long_gaps = 0;
     if (s.probe_ran) {
       r.probe_stalls = static_cast<std::int64_t>(s.probe_gaps.size() + s.probe_gaps_dropped);
-      for (const auto& [b, e] : s.probe_gaps)
+      double stalled = 0;
+      for (const auto& [b, e] : s.probe_gaps) {
         r.probe_stall_ms_max = std::max(r.probe_stall_ms_max, (e - b) * 1e3);
+        stalled += e - b;
+      }
+      r.probe_stalled_fraction = r.duration > 0 ? std::min(1.0, stalled / r.duration) : -1;
       // A window counts as a CPU stall when the spinner was off the CPU for at least half of it.
       r.late_in_cpu_stall = r.missed_in_cpu_stall = 0;
+      for (const Impl::Window& w : s.servo_windows) long_gaps += w.missed && w.end - w.begin > 0.05;
       std::size_t g = 0;
       for (const Impl::Window& w : s.servo_windows) {
         while (g < s.probe_gaps.size() && s.probe_gaps[g].second < w.begin) ++g;
@@ -547,11 +553,16 @@ SessionSummary SessionRunner::wait() {
       if (r.probe_stalls >= 0 && n > 0 && n < static_cast<int>(sizeof why))
         std::snprintf(
             why + n, sizeof why - static_cast<std::size_t>(n),
-            "; an idle spinner on the servo CPU was itself stopped during %lld of the late and %lld of "
-            "the missed ticks (the CPU was taken from every thread of ours: hypervisor or kernel; %lld "
-            "spinner stalls over 0.5 ms, longest %.1f ms)",
+            "; an idle (SCHED_IDLE) spinner on the servo CPU was off that CPU during %lld of the late and "
+            "%lld "
+            "of the missed ticks, while it was off it %.0f %% of the session (%lld stalls over 0.5 ms, "
+            "longest "
+            "%.1f ms): the CPU was taken by other processes' kernel work (this kernel is PREEMPT_NONE, so a "
+            "process inside a system call delays even a SCHED_FIFO wake-up) or by the hypervisor (%lld gaps "
+            "over 50 ms, which stop every thread of the VM)",
             static_cast<long long>(r.late_in_cpu_stall), static_cast<long long>(r.missed_in_cpu_stall),
-            static_cast<long long>(r.probe_stalls), r.probe_stall_ms_max);
+            100 * r.probe_stalled_fraction, static_cast<long long>(r.probe_stalls), r.probe_stall_ms_max,
+            static_cast<long long>(long_gaps));
       r.missed_reason = why;
     }
     if (s.log && !s.log.flush()) throw std::runtime_error(s.cfg.log.string() + ": write failed");
