@@ -4,16 +4,11 @@
 #include <memory>
 
 #include "apps/command.hpp"
-#include "apps/fem_stage.hpp"
-#include "apps/vision_stage.hpp"
-#include "fem/roark.hpp"
+#include "apps/session_stage.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/session.hpp"
 #include "haptic/simulated_phantom.hpp"
-#include "haptic/synthetic_membrane.hpp"
-#include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
-#include "vision/rig.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -41,11 +36,9 @@ struct SessionArgs {
 
 void run(const SessionArgs& args) {
   const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  const bool heart = scene.kind == mesh::SceneKind::heart_patch;
-  if (heart && args.vision != "twin")
+  if (scene.kind == mesh::SceneKind::heart_patch && args.vision != "twin")  // before the device is built
     throw std::invalid_argument("--vision '" + args.vision +
-                                "': the heart patch runs on the twin's beating heart "
-                                "(--vision twin) only");
+                                "': the heart patch runs on the twin's beating heart (--vision twin) only");
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
   if (args.device == "phantom-sim") {
@@ -64,66 +57,20 @@ void run(const SessionArgs& args) {
   } else {
     throw std::invalid_argument("--device '" + args.device + "': expected phantom-sim or scripted:FILE");
   }
-  const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
-                         scene.membrane.thickness};
-  std::unique_ptr<haptic::ModelStage> stage;
-  std::unique_ptr<haptic::FrameSource> frames;
-  if (heart) {
-    if (args.model != "fem")
-      throw std::invalid_argument("--model '" + args.model + "': the heart patch is fem only");
-    const std::string rig_file = args.rig.empty() ? scene.rig.string() : args.rig;
-    if (rig_file.empty()) throw std::invalid_argument("--rig: no rig file given and the scene names none");
-    const vision::StereoRig rig = vision::read_rig(rig_file);
-    std::cerr << "session: meshing the heart patch...\n";
-    const mesh::TetMesh tets = mesh::make_mesh(scene);
-    const std::vector<int>& tracked = tets.set("tracked");
-    std::vector<Eigen::Vector2d> uv;
-    for (int n : tracked) uv.emplace_back(tets.nodes(n, 0), tets.nodes(n, 1));
-    std::vector<Eigen::Vector2d> seeds;
-    StereoLoop loop = render_beating_heart(scene, rig, args.twin_frames, scene.rates.camera, args.supersample,
-                                           uv, seeds, &std::cerr);
-    std::cerr << "session: precomputing the vision-driven FEM (superposition over " << tracked.size()
-              << " tracked nodes)...\n";
-    frames = std::make_unique<SsdTrackedFrames>(rig, std::move(seeds), std::move(loop));
-    stage = std::make_unique<FemVisionStage>(
-        tets, scene.material, tets.set("base"), tracked, args.contact_nodes,
-        "heart patch, base held, " + std::to_string(tracked.size()) + " tracked surface points");
-  } else if (args.vision == "twin" || args.vision == "recorded") {
-    if (args.model != "fem")
-      throw std::invalid_argument("--model '" + args.model +
-                                  "': vision drives the fem model only (use --vision "
-                                  "scripted for the synthetic stand-in)");
-    const std::string rig_file = args.rig.empty() ? scene.rig.string() : args.rig;
-    if (rig_file.empty()) throw std::invalid_argument("--rig: no rig file given and the scene names none");
-    const vision::StereoRig rig = vision::read_rig(rig_file);
-    StereoLoop loop = args.vision == "twin"
-                          ? render_beating_membrane(scene, rig, args.twin_frames, scene.rates.camera,
-                                                    args.beat_amplitude, args.supersample, &std::cerr)
-                          : read_recorded_frames(args.left, args.right, args.stereo_video, rig, &std::cerr);
-    std::cerr << "session: meshing the membrane and precomputing the vision-driven FEM (superposition)...\n";
-    const mesh::TetMesh tets = mesh::make_mesh(scene);
-    const std::vector<int>& dots = tets.set("dots");
-    if (dots.size() != scene.membrane.dots.size())
-      throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
-    frames = std::make_unique<DotTrackedFrames>(rig, scene.membrane.dots, std::move(loop));
-    stage =
-        std::make_unique<FemVisionStage>(tets, scene.material, tets.set("clamp"), dots, args.contact_nodes,
-                                         "membrane, clamp held, " + std::to_string(dots.size()) + " dots");
-  } else if (args.vision != "scripted") {
-    throw std::invalid_argument("--vision '" + args.vision + "': expected twin, recorded or scripted");
-  } else if (args.model == "fem") {
-    std::cerr << "session: meshing and factorising the membrane...\n";
-    stage = std::make_unique<FemMembraneStage>(scene, haptic::beating_rim(scene.membrane.radius),
-                                               args.contact_nodes);
-  } else if (args.model == "synthetic") {
-    stage = std::make_unique<haptic::SyntheticMembrane>(
-        haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius,
-                                        .centre_stiffness = fem::roark_force_from_deflection(1.0, 0.0, plate),
-                                        .contact_nodes = std::max(3, args.contact_nodes)},
-        haptic::beating_rim(scene.membrane.radius));
-  } else {
-    throw std::invalid_argument("--model '" + args.model + "': expected fem or synthetic");
-  }
+  SessionStageOptions so;
+  so.vision = args.vision;
+  so.model = args.model;
+  so.contact_nodes = args.contact_nodes;
+  so.left = args.left;
+  so.right = args.right;
+  so.stereo_video = args.stereo_video;
+  so.rig = args.rig;
+  so.twin_frames = args.twin_frames;
+  so.beat_amplitude = args.beat_amplitude;
+  so.supersample = args.supersample;
+  SessionStages stages = make_session_stages(scene, so, &std::cerr);
+  std::unique_ptr<haptic::ModelStage>& stage = stages.model;
+  std::unique_ptr<haptic::FrameSource>& frames = stages.frames;
   haptic::ModelStage& model = *stage;
   haptic::SessionConfig cfg;
   cfg.duration = args.duration;
