@@ -248,9 +248,10 @@ void SessionRunner::start() {
 
   ServoConfig servo = cfg.servo;
   s.epoch = servo.epoch = monotonic_seconds();
-  s.device.open();
+  // The loop checks its config before the device is opened, so a bad rate leaves the device closed.
   s.pipeline = std::make_unique<HapticPipeline>(s.device.limits(), cfg.pipeline, 1 / servo.rate);
   s.loop = std::make_unique<ServoLoop>(s.device, *s.pipeline, *s.models, servo, &s.feedback);
+  s.device.open();
 
   // Page faults stall a real-time thread: lock the process in memory when permitted.
   s.memory_locked = servo.realtime && mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
@@ -288,7 +289,7 @@ void SessionRunner::start() {
       }
     });
   }
-  s.servo_thread = std::thread([this, &s, servo, servo_cpu, duration] {
+  s.servo_thread = std::thread([this, &s, servo_cpu, duration] {
     if (servo_cpu >= 0) {
       char text[160];
       int n = std::snprintf(text, sizeof text, "CPU %d (pinned; vision/FEM/logger on", servo_cpu);
@@ -311,7 +312,6 @@ void SessionRunner::start() {
     const double rq1 = runqueue_ms_of_this_thread();
     s.runqueue_ms = rq0 >= 0 && rq1 >= 0 ? rq1 - rq0 : -1;
     s.nivcsw = involuntary_switches() - iv0;
-    (void)servo;
     loop_done_.store(true, std::memory_order_release);
   });
 
