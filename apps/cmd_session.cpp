@@ -135,10 +135,13 @@ const Command command(60, [](CLI::App& root) {
       "Dirichlet conditions (superposition), flagged frames keep the last good model. scripted: no\n"
       "tracking, the clamp moves by a scripted beat (1.2 Hz, 1.5 mm lift, 1 mm tilt), with --model fem\n"
       "(FemModel) or synthetic (a fast stand-in).\n"
+      "--scene heart_patch: the twin's beating heart (one beat looped, no respiration), the SSD tracker on\n"
+      "the scene's grid of tracked points, the FEM with its base held and those points driven.\n"
       "Devices: phantom-sim (simulated PHANToM 1.5A, a hand pressing and sliding every 4 s) or\n"
       "scripted:FILE (CSV t_s,x_mm,y_mm,z_mm).\n"
       "The local stiffness is cached per contact-node set, so a refresh is one solve once the sets\n"
-      "around the stylus were seen. The servo thread is pinned to its own CPU (--no-pin: not).\n"
+      "around the stylus were seen. The servo thread is pinned to its own CPU (--no-pin: not) with an\n"
+      "idle spinner beside it; the summary's missed_note says what took the CPU when ticks were late.\n"
       "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
       "--summary summary.json");
   add_scene_options(*cmd, args->scene);
