@@ -254,7 +254,12 @@ void SessionRunner::start() {
   s.device.open();
 
   // Page faults stall a real-time thread: lock the process in memory when permitted.
+  // Not under AddressSanitizer: its shadow memory is terabytes of reserved address space.
+#if defined(__SANITIZE_ADDRESS__)
+  s.memory_locked = false;
+#else
   s.memory_locked = servo.realtime && mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+#endif
   s.have_jiffies = cpu_jiffies(s.steal0, s.total0);
   const std::vector<int> cpus = allowed_cpus();
   const bool pin = cfg.pin_cpus && cpus.size() >= 2;
