@@ -24,7 +24,11 @@ struct SessionArgs {
   bool no_realtime = false;
   std::string model = "fem";
   int contact_nodes = 6;
-  double spin_us = 50;
+  // 0.7 ms of each 1 ms period: this kernel is PREEMPT_NONE, so another process inside a system
+  // call on the servo CPU delays a sleeping SCHED_FIFO thread's wake-up by up to ms; spinning keeps
+  // the CPU (measured under build load: 99.9 % on time at 700 us against 98.6 % at 50 us) while
+  // staying below the kernel's 95 % real-time budget.
+  double spin_us = 700;
   std::string vision = "twin";
   std::string left, right, stereo_video, rig;
   int twin_frames = 25;
@@ -176,8 +180,9 @@ const Command command(60, [](CLI::App& root) {
                   "membrane (fast stand-in)")
       ->capture_default_str();
   cmd->add_option("--spin-us", args->spin_us,
-                  "Busy-wait this long before each deadline instead of sleeping (absorbs wake-up "
-                  "latency; costs CPU), us")
+                  "Busy-wait this long before each deadline instead of sleeping: the servo thread keeps "
+                  "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
+                  "one CPU; 50 frees it at the price of late ticks under load), us")
       ->capture_default_str();
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
       ->capture_default_str();
