@@ -146,6 +146,7 @@ struct SessionRunner::Impl {
   LatestValue<ViewSurface> view_surface;
   LatestValue<ViewStatus> view_status;
 
+  std::atomic<std::uint64_t> models_published{0};  // by the model thread, for the measured FEM rate
   std::atomic<std::uint64_t> frame_count{0}, frames_invalid{0}, frames_skipped{0}, solves{0};
   double track_sum = 0, track_max = 0, solve_sum = 0, solve_max = 0;  // owned by their thread
   std::uint64_t contact_ticks = 0;
@@ -379,6 +380,7 @@ void SessionRunner::start() {
           v.refresh_ms = (monotonic_seconds() - t0) * 1e3;
           s.models->publish();
           s.view_surface.publish();
+          s.models_published.fetch_add(1, std::memory_order_relaxed);
           ++seq;
         }
         const double ms = (monotonic_seconds() - t0) * 1e3;
@@ -425,11 +427,12 @@ void SessionRunner::start() {
         const double dt = t - rate_t;
         status.haptic_hz = static_cast<double>(status.ticks - rate_ticks) / dt;
         status.vision_fps = static_cast<double>(status.frames - rate_frames) / dt;
-        status.fem_hz = static_cast<double>(s.view_surface.published() - rate_solves) / dt;
+        status.fem_hz =
+            static_cast<double>(s.models_published.load(std::memory_order_relaxed) - rate_solves) / dt;
         rate_t = t;
         rate_ticks = status.ticks;
         rate_frames = status.frames;
-        rate_solves = s.view_surface.published();
+        rate_solves = s.models_published.load(std::memory_order_relaxed);
         next_rate = t + 0.5;
       }
       s.view_status.publish(status);

@@ -391,9 +391,10 @@ TEST(SessionRunner, ShortBackgroundSessionServesSnapshotsAndStops) {
     contact |= snap.contact;
     force_up |= snap.contact && snap.force.z() > 0.05 && dev.commanded_force().force.z() > 0.05;
     EXPECT_TRUE(snap.force.allFinite());
-    last_fps = snap.vision_fps;
-    last_fem = snap.fem_hz;
-    last_haptic = snap.haptic_hz;
+    // The best window of each rate: a stall of the loaded machine may spoil any one window.
+    last_fps = std::max(last_fps, snap.vision_fps);
+    last_fem = std::max(last_fem, snap.fem_hz);
+    last_haptic = std::max(last_haptic, snap.haptic_hz);
     std::this_thread::sleep_for(std::chrono::milliseconds(33));
   }
   EXPECT_TRUE(runner.running());
@@ -407,11 +408,13 @@ TEST(SessionRunner, ShortBackgroundSessionServesSnapshotsAndStops) {
   EXPECT_TRUE(contact);
   EXPECT_TRUE(force_up);
   EXPECT_NEAR(snap.stylus.z(), -2, 0.05);  // the pose written by this (viewer) thread
-  // Robust rate checks only (a loaded 2-core machine): each stage ran near its rate.
-  EXPECT_GT(last_haptic, 500);
-  EXPECT_GT(last_fps, 15);
+  // Robust rate checks only (a loaded 2-core machine): each stage reached its rate in some window.
+  EXPECT_GT(last_haptic, 800);
+  EXPECT_LT(last_haptic, 1300);
+  EXPECT_GT(last_fps, 20);
   EXPECT_LT(last_fps, 45);
-  EXPECT_GT(last_fem, 10);
+  EXPECT_GT(last_fem, 15);
+  EXPECT_GE(s.solves, 20u);
   EXPECT_GT(s.timing.ticks_total, 1000u);
   EXPECT_LT(s.timing.ticks_total, 4000u);  // stop() ended the open-ended session
   EXPECT_GE(s.frames, 40u);
