@@ -123,6 +123,30 @@ TEST(SessionCli, HeartPatchRunsOnTheTwinsBeatingHeartWithTheSsdTracker) {
   EXPECT_THAT(bad.err, HasSubstr("--vision"));
 }
 
+TEST(SessionCli, RecordedFramesAreTrackedAndDriveTheFem) {
+  // A recorded sequence as `beatsim track` takes it: the twin's indentation frames written to PNG.
+  const auto dir = scratch_dir("session_cli_recorded");
+  const auto frames = dir / "frames";
+  auto r = run_beatsim("twin membrane -o '" + frames.string() + "' --deflection 0:0.5:2 --supersample 1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = run_beatsim("session --vision recorded --left '" + (frames / "left_%04d.png").string() + "' --right '" +
+                  (frames / "right_%04d.png").string() + "' --rig '" + (frames / "rig.yaml").string() +
+                  "' --set mesh.edge_length=8 --duration 1.5 --summary '" + (dir / "s.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string json = slurp(dir / "s.json");
+  SCOPED_TRACE(json);
+  auto number = [&](const std::string& key) {
+    const auto pos = json.find("\"" + key + "\": ");
+    return pos == std::string::npos ? -1.0 : std::stod(json.substr(pos + key.size() + 4));
+  };
+  EXPECT_THAT(json, HasSubstr("dot tracker + triangulation on recorded frames"));
+  EXPECT_THAT(json, HasSubstr("5 frames looped"));
+  EXPECT_GE(number("frames"), 30);
+  EXPECT_LE(number("frames_invalid"), number("frames") / 4);
+  EXPECT_GE(number("solves"), 20);
+  EXPECT_EQ(number("nonfinite_forces"), 0);
+}
+
 TEST(SessionCli, BadInputExitsTwoNamingTheOption) {
   auto r = run_beatsim("session --device wand --duration 1");
   EXPECT_EQ(r.exit_code, 2);
