@@ -1,5 +1,8 @@
 // The real-time loop (short runs, robust properties only: zero allocations, counts, safety) and
 // the coupled stability of the simulated PHANToM on the membrane (deterministic, simulated time).
+#include <pthread.h>
+#include <sched.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -454,6 +457,28 @@ TEST(SessionRunner, AFailingFrameSourceEndsTheSessionAndIsReported) {
       },
       std::runtime_error);
   EXPECT_LT(monotonic_seconds() - t0, 2.0);  // stopped at the failure, not after 5 s
+}
+
+TEST(SessionRunner, FallsBackGracefullyOnOneCpu) {
+  SessionSummary s;
+  std::thread one_cpu([&] {  // the runner sees the CPUs of the thread that starts it
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(0, &set);
+    ASSERT_EQ(pthread_setaffinity_np(pthread_self(), sizeof set, &set), 0);
+    SyntheticMembrane m = membrane();
+    InputDevice dev(1e-3);
+    SessionConfig cfg;
+    cfg.duration = 0.6;
+    SessionRunner runner(dev, m, cfg);
+    runner.start();
+    s = runner.wait();
+  });
+  one_cpu.join();
+  EXPECT_THAT(s.servo_cpu, ::testing::HasSubstr("not pinned (1 CPU"));
+  EXPECT_EQ(s.probe_stalls, -1);  // no spinner beside the servo thread on a shared CPU
+  EXPECT_GT(s.timing.ticks_total, 300u);
+  EXPECT_GT(s.solves, 5u);
 }
 
 }  // namespace
