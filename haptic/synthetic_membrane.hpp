@@ -1,5 +1,6 @@
 // haptic/synthetic_membrane.hpp
-// A stand-in for fem's model until the fem branch lands (it is not merged yet): the clamped disc as
+// A fast stand-in for fem's model (`session --vision scripted --model synthetic`, and tests of the
+// runtime that must not depend on fem's meshing): the clamped disc as
 // a tensioned membrane, K = T L (x) I3 with L the cotangent Laplacian of a ring triangulation
 // (Pinkall & Polthier 1993), the rim prescribed by a scripted boundary motion, T chosen so that
 // the centre's normal stiffness equals the Roark value the caller passes (paper eq. 4.1). It is a
