@@ -281,67 +281,71 @@ const Command command(60, [](CLI::App& root) {
     add_imaging_options(cmd, args.im);
   };
 
-  {
+  // One sub-command: its own arguments (shared with its callback), the scene options when it
+  // renders a scene, and the run function.
+  auto sub = [&](const char* name, const std::string& help, const char* scene, void (*run)(const TwinArgs&)) {
     auto args = std::make_shared<TwinArgs>();
-    CLI::App* cmd = twin->add_subcommand(
+    CLI::App* cmd = twin->add_subcommand(name, help);
+    if (scene) common(*cmd, *args, scene);
+    cmd->callback([args, run] { run(*args); });
+    return std::pair{cmd, args.get()};
+  };
+
+  {
+    auto [cmd, args] = sub(
         "membrane",
         std::string("The dotted membrane pushed away from the cameras by a point load, one frame per\n"
                     "deflection of the load point (mm). Reference shape: the clamped thin plate (Roark,\n"
                     "eq. 4.2), independent of the FEM estimator; the top face also slides by (t/2) grad w.\n"
                     "truth.csv: frame,deflection_mm,node (scene dot id)") +
-            kCsvHelp + "\nExample: beatsim twin membrane -o out/m --deflection 0:0.5:5 --load 15,0");
-    common(*cmd, *args, "membrane");
+            kCsvHelp + "\nExample: beatsim twin membrane -o out/m --deflection 0:0.5:5 --load 15,0",
+        "membrane", run_membrane);
     cmd->add_option("--deflection", args->deflection, "Load-point deflections START:STEP:STOP, mm")
         ->capture_default_str();
     cmd->add_option("--load", args->load, "Load point X,Y in mm (in the disc)")->delimiter(',')->expected(2);
     cmd->add_option("--frames", args->frames,
                     "Frames per deflection (fresh noise and lighting each), default 1");
     cmd->add_flag("!--no-in-plane", args->in_plane, "Out-of-plane reference field only");
-    cmd->callback([args] { run_membrane(*args); });
   }
   {
-    auto args = std::make_shared<TwinArgs>();
-    CLI::App* cmd = twin->add_subcommand(
-        "chessboard",
-        std::string("A 9x6 chessboard (inner corners) at random poses that both cameras see whole, for\n"
-                    "`beatsim calibrate`; the last frame shows the board flat in the membrane plane,\n"
-                    "centred on the origin (for --world). poses.csv: frame, R (row-major, world from\n"
-                    "board; corner (i,j) at (i*square, j*square, 0)), t (mm). corners.csv: frame,corner "
-                    "(row-major)") +
-            kCsvHelp + "\nExample: beatsim twin chessboard -o out/calib --frames 20 --square 10");
-    common(*cmd, *args, "membrane");
+    auto [cmd, args] =
+        sub("chessboard",
+            std::string("A 9x6 chessboard (inner corners) at random poses that both cameras see whole, for\n"
+                        "`beatsim calibrate`; the last frame shows the board flat in the membrane plane,\n"
+                        "centred on the origin (for --world). poses.csv: frame, R (row-major, world from\n"
+                        "board; corner (i,j) at (i*square, j*square, 0)), t (mm). corners.csv: frame,corner "
+                        "(row-major)") +
+                kCsvHelp + "\nExample: beatsim twin chessboard -o out/calib --frames 20 --square 10",
+            "membrane", run_chessboard);
     cmd->add_option("--frames", args->frames, "Board poses, default 20");
     cmd->add_option("--square", args->square, "Square size, mm")->capture_default_str();
     cmd->add_option("--max-tilt", args->max_tilt, "Largest board tilt about its axes, degrees")
         ->capture_default_str();
-    cmd->callback([args] { run_chessboard(*args); });
   }
   {
-    auto args = std::make_shared<TwinArgs>();
-    CLI::App* cmd = twin->add_subcommand(
+    auto [cmd, args] = sub(
         "heart",
         std::string("The textured foam heart patch (vessel-like dark curves), moved on the paper's\n"
                     "trajectory x = 10 cos th, y = 10 sin th, z = 10 (cos th + sin th) mm at --speed\n"
                     "(mean mm/s), or beating (1.2 Hz with harmonics, respiration 0.25 Hz, patch bulging).\n"
                     "truth.csv: frame,time_s,point,u,v (material point on the patch, mm; point 0 is the\n"
                     "centre, on a vessel)") +
-            kCsvHelp + "\nExample: beatsim twin heart -o out/heart --frames 60 --motion trajectory");
-    common(*cmd, *args, "heart_patch");
+            kCsvHelp + "\nExample: beatsim twin heart -o out/heart --frames 60 --motion trajectory",
+        "heart_patch", run_heart);
     cmd->add_option("--frames", args->frames, "Frames, default 60");
     cmd->add_option("--motion", args->motion, "trajectory or beating")->capture_default_str();
     cmd->add_option("--speed", args->speed, "Mean speed along the paper's trajectory, mm/s")
         ->capture_default_str();
     cmd->add_option("--rate", args->rate, "Camera frame rate, Hz")->capture_default_str();
-    cmd->callback([args] { run_heart(*args); });
   }
   {
-    auto args = std::make_shared<TwinArgs>();
-    CLI::App* cmd = twin->add_subcommand(
-        "rig",
-        "Writes the twin's default stereo rig, derived from an 8 mm lens on a 1/3\" sensor (640 x 480),\n"
-        "two cameras verged on the membrane centre, with small lens tolerances and distortion.\n"
-        "The file assets/rigs/default.yaml is this command's output.\n"
-        "Example: beatsim twin rig -o assets/rigs/default.yaml --baseline 100 --distance 250");
+    auto [cmd, args] =
+        sub("rig",
+            "Writes the twin's default stereo rig, derived from an 8 mm lens on a 1/3\" sensor (640 x 480),\n"
+            "two cameras verged on the membrane centre, with small lens tolerances and distortion.\n"
+            "The file assets/rigs/default.yaml is this command's output.\n"
+            "Example: beatsim twin rig -o assets/rigs/default.yaml --baseline 100 --distance 250",
+            nullptr, run_rig);
     cmd->add_option("-o,--out", args->out, "Output rig YAML file")->required();
     cmd->add_option("--distance", args->spec.distance, "Rig midpoint to membrane centre, mm")
         ->capture_default_str();
@@ -349,7 +353,6 @@ const Command command(60, [](CLI::App& root) {
     cmd->add_option("--elevation", args->spec.elevation_deg, "Tilt of the rig about world x, degrees")
         ->capture_default_str();
     cmd->add_option("--focal-mm", args->spec.lens_focal_mm, "Lens focal length, mm")->capture_default_str();
-    cmd->callback([args] { run_rig(*args); });
   }
 });
 

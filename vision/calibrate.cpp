@@ -11,26 +11,13 @@
 #include <cmath>
 #include <iostream>
 
+#include "vision/detail/cv_eigen.hpp"
+
 namespace beatsim::vision {
 namespace {
 
-cv::Mat to_cv(const Eigen::MatrixXd& e) {
-  cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
-  for (int i = 0; i < m.rows; ++i)
-    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
-  return m;
-}
-
-template <int R, int C>
-Eigen::Matrix<double, R, C> to_eigen(const cv::Mat& m_in) {
-  cv::Mat m;
-  m_in.convertTo(m, CV_64F);
-  m = m.reshape(1, R);
-  Eigen::Matrix<double, R, C> e;
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) e(i, j) = m.at<double>(i, j);
-  return e;
-}
+using detail::to_cv;
+using detail::to_eigen;
 
 cv::Mat read_gray(const std::string& file) {
   cv::Mat img = cv::imread(file, cv::IMREAD_GRAYSCALE);

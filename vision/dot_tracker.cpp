@@ -2,10 +2,10 @@
 #include "vision/dot_tracker.hpp"
 
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 #include "vision/camera.hpp"
+#include "vision/detail/match.hpp"
 #include "vision/triangulate.hpp"
 
 namespace beatsim::vision {
@@ -69,28 +69,16 @@ const TrackedNodes& DotTracker::track_rectified(const cv::Mat& left_rect, const 
                         static_cast<int>(std::lround(t.position.y())) - half_h, 2 * half_w + 1,
                         2 * half_h + 1);
     detect_blobs(right_rect, band, params_.track.blob, ws_, candidates_);
-    int best = -1;
-    double d_best = std::numeric_limits<double>::infinity(), d_second = d_best;
-    for (size_t c = 0; c < candidates_.size(); ++c) {
-      const Blob& b = candidates_[c];
-      if (std::abs(b.centre.y() - t.position.y()) > tol) continue;
-      if (b.area > params_.track.max_area_ratio * t.area || b.area * params_.track.max_area_ratio < t.area)
-        continue;
-      const double d = std::abs(b.centre.x() - xr_pred);
-      if (d > gate) continue;
-      if (d < d_best) {
-        d_second = d_best;
-        d_best = d;
-        best = static_cast<int>(c);
-      } else if (d < d_second) {
-        d_second = d;
-      }
-    }
-    if (best < 0 || d_second < params_.track.ambiguity * d_best + 1.0) {
+    const detail::Match m = detail::nearest_in_gate(candidates_, gate, [&](const Blob& b) {
+      if (std::abs(b.centre.y() - t.position.y()) > tol) return -1.0;
+      if (!detail::similar_area(b.area, t.area, params_.track.max_area_ratio)) return -1.0;
+      return std::abs(b.centre.x() - xr_pred);
+    });
+    if (!m.unambiguous(params_.track.ambiguity)) {
       ++disparity_age_[i];
       continue;
     }
-    const Eigen::Vector2d r = candidates_[static_cast<size_t>(best)].centre;
+    const Eigen::Vector2d r = candidates_[static_cast<size_t>(m.best)].centre;
     const Triangulated tri = triangulate(rect_, t.position, r);
     if (!tri.valid) continue;
     disparity_[i] = t.position.x() - r.x();

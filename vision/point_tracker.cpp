@@ -2,7 +2,8 @@
 #include "vision/point_tracker.hpp"
 
 #include <cmath>
-#include <limits>
+
+#include "vision/detail/match.hpp"
 
 namespace beatsim::vision {
 
@@ -40,30 +41,16 @@ void PointTracker::step(const cv::Mat& gray, bool first) {
     cv::Rect win =
         search_window(predicted_[i], std::min(area, params_.blob.max_area), gate, params_.window_margin);
     detect_blobs(gray, win, params_.blob, ws_, candidates_);
-    int best = -1;
-    double d_best = std::numeric_limits<double>::infinity(), d_second = d_best;
-    for (size_t c = 0; c < candidates_.size(); ++c) {
-      const Blob& b = candidates_[c];
-      if (!first && t.area > 0 &&
-          (b.area > params_.max_area_ratio * t.area || b.area * params_.max_area_ratio < t.area))
-        continue;
-      const double d = (b.centre - predicted_[i]).norm();
-      if (d > gate) continue;
-      if (d < d_best) {
-        d_second = d_best;
-        d_best = d;
-        best = static_cast<int>(c);
-      } else if (d < d_second) {
-        d_second = d;
-      }
-    }
-    if (best < 0) continue;
-    if (d_second < params_.ambiguity * d_best + 1.0) continue;  // two dots in the gate: ambiguous
-    const Blob& b = candidates_[static_cast<size_t>(best)];
+    const detail::Match m = detail::nearest_in_gate(candidates_, gate, [&](const Blob& b) {
+      if (!first && t.area > 0 && !detail::similar_area(b.area, t.area, params_.max_area_ratio)) return -1.0;
+      return (b.centre - predicted_[i]).norm();
+    });
+    if (!m.unambiguous(params_.ambiguity)) continue;  // no dot, or two dots in the gate
+    const Blob& b = candidates_[static_cast<size_t>(m.best)];
     // The blob must be nearer this track's prediction than any other track's.
     bool nearest = true;
     for (size_t j = 0; j < n && nearest; ++j)
-      if (j != i && (b.centre - predicted_[j]).norm() < d_best) nearest = false;
+      if (j != i && (b.centre - predicted_[j]).norm() < m.d_best) nearest = false;
     if (!nearest) continue;
     claim_[i] = static_cast<int>(found_.size());
     found_.push_back(b);

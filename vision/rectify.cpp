@@ -9,23 +9,12 @@
 #include <string>
 
 #include "vision/camera.hpp"
+#include "vision/detail/cv_eigen.hpp"
 
 namespace beatsim::vision {
 namespace {
 
-cv::Mat to_cv(const Eigen::MatrixXd& e) {
-  cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
-  for (int i = 0; i < m.rows; ++i)
-    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
-  return m;
-}
-
-Eigen::Matrix3d to_eigen3(const cv::Mat& m) {
-  Eigen::Matrix3d e;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) e(i, j) = m.at<double>(i, j);
-  return e;
-}
+using detail::to_cv;
 
 int index(Side side) { return side == Side::left ? 0 : 1; }
 
@@ -56,8 +45,8 @@ Rectifier::Rectifier(const StereoRig& rig, RectifyOptions options)
   for (int s = 0; s < 2; ++s)
     cv::initUndistortRectifyMap(to_cv(cams[s]->K), to_cv(cams[s]->D).reshape(1, 1), *Rs[s], *Ps[s],
                                 geometry_.size, CV_16SC2, map1_[s], map2_[s]);
-  R1_ = to_eigen3(geometry_.R1);
-  R2_ = to_eigen3(geometry_.R2);
+  R1_ = detail::to_eigen<3, 3>(geometry_.R1);
+  R2_ = detail::to_eigen<3, 3>(geometry_.R2);
 }
 
 void Rectifier::rectify(Side side, const cv::Mat& image, cv::Mat& out) const {

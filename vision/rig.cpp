@@ -10,6 +10,8 @@
 #include <set>
 #include <string>
 
+#include "vision/detail/cv_eigen.hpp"
+
 namespace beatsim::vision {
 namespace {
 
@@ -72,21 +74,8 @@ cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const s
   return d;
 }
 
-template <int R, int C>
-Eigen::Matrix<double, R, C> to_eigen(const cv::Mat& m) {
-  Eigen::Matrix<double, R, C> e;
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) e(i, j) = m.at<double>(i, j);
-  return e;
-}
-
-template <int R, int C>
-cv::Mat to_cv(const Eigen::Matrix<double, R, C>& e) {
-  cv::Mat m(R, C, CV_64F);
-  for (int i = 0; i < R; ++i)
-    for (int j = 0; j < C; ++j) m.at<double>(i, j) = e(i, j);
-  return m;
-}
+using detail::to_cv;
+using detail::to_eigen;
 
 int read_int(const cv::FileNode& node, const std::string& origin, const std::string& key) {
   if (!node.isInt()) fail(origin, key, "must be an integer");
@@ -145,10 +134,10 @@ void write_rig(const StereoRig& rig, const std::filesystem::path& file) {
   cv::FileStorage fs(file.string(), cv::FileStorage::WRITE | cv::FileStorage::FORMAT_YAML);
   if (!fs.isOpened()) throw std::invalid_argument(file.string() + ": cannot write the rig file");
   fs << "image_width" << rig.image_width << "image_height" << rig.image_height;
-  fs << "K1" << to_cv<3, 3>(rig.left.K) << "D1" << to_cv<5, 1>(rig.left.D).reshape(1, 1);
-  fs << "K2" << to_cv<3, 3>(rig.right.K) << "D2" << to_cv<5, 1>(rig.right.D).reshape(1, 1);
-  fs << "R" << to_cv<3, 3>(rig.R) << "T" << to_cv<3, 1>(rig.T);
-  fs << "R_wl" << to_cv<3, 3>(rig.R_wl) << "t_wl" << to_cv<3, 1>(rig.t_wl);
+  fs << "K1" << to_cv(rig.left.K) << "D1" << to_cv(rig.left.D).reshape(1, 1);
+  fs << "K2" << to_cv(rig.right.K) << "D2" << to_cv(rig.right.D).reshape(1, 1);
+  fs << "R" << to_cv(rig.R) << "T" << to_cv(rig.T);
+  fs << "R_wl" << to_cv(rig.R_wl) << "t_wl" << to_cv(rig.t_wl);
   fs.release();
 }
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <Eigen/Geometry>
@@ -13,6 +14,7 @@
 #include <random>
 
 #include "tests/support/test_support.hpp"
+#include "tests/vision/test_rigs.hpp"
 #include "vision/camera.hpp"
 #include "vision/rig_import.hpp"
 #include "vision/triangulate.hpp"
@@ -20,30 +22,16 @@
 namespace beatsim::vision {
 namespace {
 
-StereoRig test_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 820, 0, 322, 0, 818, 236, 0, 0, 1;
-  rig.right.K << 812, 0, 317, 0, 813, 244, 0, 0, 1;
-  rig.left.D << -0.21, 0.12, 0.0012, -0.0008, -0.02;
-  rig.right.D << -0.18, 0.09, -0.0006, 0.0011, 0.01;
-  rig.R = Eigen::AngleAxisd(0.08, Eigen::Vector3d(0.2, 1, 0.1).normalized()).toRotationMatrix();
-  rig.T << -60, 0.8, 1.5;
-  rig.R_wl = Eigen::AngleAxisd(2.9, Eigen::Vector3d(1, 0.05, 0.02).normalized()).toRotationMatrix();
-  rig.t_wl << 3, -4, 250;
-  return rig;
-}
+using test_render::distorted_rig;
 
-cv::Mat to_cv(const Eigen::MatrixXd& e) {
-  cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
-  for (int i = 0; i < m.rows; ++i)
-    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+cv::Mat to_cv(const Eigen::MatrixXd& e) {  // OpenCV's own copy, not beatsim's
+  cv::Mat m;
+  cv::eigen2cv(e, m);
   return m;
 }
 
 TEST(Camera, ProjectMatchesOpenCV) {
-  const StereoRig rig = test_rig();
+  const StereoRig rig = distorted_rig();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-60, 60), z(150, 350);
   for (int i = 0; i < 50; ++i) {
@@ -59,7 +47,7 @@ TEST(Camera, ProjectMatchesOpenCV) {
 }
 
 TEST(Rectify, PointMappingsMatchUndistortPointsAndRoundTrip) {
-  const Rectifier rect(test_rig());
+  const Rectifier rect(distorted_rig());
   const auto& g = rect.geometry();
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> ux(20, 620), uy(20, 460);
@@ -83,7 +71,7 @@ TEST(Rectify, PointMappingsMatchUndistortPointsAndRoundTrip) {
 // The lookup tables and the single-point mapping agree: a bright spot drawn in the original image
 // lands in the remapped image where to_rectified says.
 TEST(Rectify, RemapAgreesWithPointMapping) {
-  const Rectifier rect(test_rig());
+  const Rectifier rect(distorted_rig());
   for (const Eigen::Vector2d& p :
        {Eigen::Vector2d(100.3, 80.6), Eigen::Vector2d(500.7, 400.2), Eigen::Vector2d(321.1, 239.9)}) {
     cv::Mat img(480, 640, CV_32F, cv::Scalar(0));
@@ -104,14 +92,14 @@ TEST(Rectify, RemapAgreesWithPointMapping) {
 }
 
 TEST(Rectify, WrongImageSizeIsAClearError) {
-  const Rectifier rect(test_rig());
+  const Rectifier rect(distorted_rig());
   cv::Mat out;
   EXPECT_THROW(rect.rectify(Side::left, cv::Mat(240, 320, CV_8U), out), std::invalid_argument);
 }
 
 // Ground truth: project known 3-D points through the (distorted) model, then rectify and triangulate.
 TEST(Triangulate, RecoversWorldPointsWithZeroRowResidual) {
-  const StereoRig rig = test_rig();
+  const StereoRig rig = distorted_rig();
   const Rectifier rect(rig);
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-30, 30), z(-5, 5);

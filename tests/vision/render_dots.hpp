@@ -11,27 +11,11 @@
 #include <random>
 #include <vector>
 
+#include "tests/vision/test_rigs.hpp"
 #include "vision/camera.hpp"
 #include "vision/rig.hpp"
 
 namespace beatsim::vision::test_render {
-
-inline StereoRig membrane_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 800, 0, 318, 0, 800, 242, 0, 0, 1;
-  rig.right.K << 805, 0, 325, 0, 804, 236, 0, 0, 1;
-  rig.left.D << -0.12, 0.05, 0.0005, -0.0003, 0;
-  rig.right.D << -0.1, 0.04, -0.0004, 0.0002, 0;
-  // Both cameras 250 mm above the membrane looking down at its centre (world z towards the cameras), right
-  // camera 60 mm to the side, toed in to look at the membrane centre.
-  rig.R = Eigen::AngleAxisd(0.12, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  rig.T << -60, 0.3, 4;
-  rig.R_wl = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  rig.t_wl << -30, 0, 250;
-  return rig;
-}
 
 inline std::vector<Eigen::Vector2d> grid_layout() {
   std::vector<Eigen::Vector2d> dots;

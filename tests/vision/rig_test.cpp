@@ -8,24 +8,12 @@
 #include <sstream>
 
 #include "tests/support/test_support.hpp"
+#include "tests/vision/test_rigs.hpp"
 
 namespace beatsim::vision {
 namespace {
 
-StereoRig sample_rig() {
-  StereoRig rig;
-  rig.image_width = 640;
-  rig.image_height = 480;
-  rig.left.K << 800, 0, 320, 0, 801, 240, 0, 0, 1;
-  rig.right.K << 805, 0, 318, 0, 806, 242, 0, 0, 1;
-  rig.left.D << -0.1, 0.02, 0.001, -0.0005, 0.003;
-  rig.right.D << -0.12, 0.03, -0.001, 0.0002, 0.0;
-  rig.R = Eigen::AngleAxisd(0.05, Eigen::Vector3d(0.1, 1, 0.2).normalized()).toRotationMatrix();
-  rig.T << -60, 0.5, 1.2;
-  rig.R_wl = Eigen::AngleAxisd(3.0, Eigen::Vector3d(1, 0.1, 0).normalized()).toRotationMatrix();
-  rig.t_wl << 10, -5, 250;
-  return rig;
-}
+StereoRig sample_rig() { return test_render::distorted_rig(); }
 
 std::string write_text(const std::string& name, const std::string& text) {
   const auto path = test::scratch_dir("rig_" + name) / "rig.yaml";

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -19,10 +20,9 @@
 namespace beatsim::vision {
 namespace {
 
-cv::Mat to_cv(const Eigen::MatrixXd& e) {
-  cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
-  for (int i = 0; i < m.rows; ++i)
-    for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+cv::Mat to_cv(const Eigen::MatrixXd& e) {  // OpenCV's own copy, not beatsim's
+  cv::Mat m;
+  cv::eigen2cv(e, m);
   return m;
 }
 
