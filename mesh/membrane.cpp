@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
 
 #include "mesh/detail/extrude.hpp"
 #include "mesh/detail/prism.hpp"
@@ -151,23 +153,44 @@ TetMesh make_membrane_mesh(const Scene& scene, const std::vector<Eigen::Vector2d
   // the edge length come out as slivers (min dihedral ~6 deg at the defaults); split prisms keep
   // the top triangles' quality.
   // Prism tets are a little worse than the triangles they stand on, so if the final mesh misses
-  // mesh.radius_edge_ratio the top face is remeshed once under a 15% tighter TetGen bound (that
-  // fixes the defaults; finer meshes may still exceed it slightly: --stats reports the ratio).
+  // mesh.radius_edge_ratio the top face is remeshed. When the slab is much thinner than the edge
+  // length (t = 1.6 mm under edges >= 4 mm), TetGen cannot shape its tets and the Steiner points
+  // it adds land on the top facet nearly collinear with the constrained points (top triangles of
+  // 0.4 deg near off-centre tips): the swept prisms are then slivers (min dihedral 0.1-0.8 deg,
+  // radius-edge up to 400) that lock, and the FEM comes out tens of times too stiff. A tighter
+  // bound does not help there; a slab at least one edge length deep does (its top triangles are
+  // faces of well-shaped tets), and only its top face is used. Attempts, first one meeting the
+  // bound wins, else the best: the true slab, a slab h deep, both again under a 15% tighter
+  // bound. The defaults pass at the first (finer meshes may still exceed the bound slightly:
+  // --stats reports the ratio).
   const int nlayers = layers > 0 ? layers : membrane_layers(scene);
   TetgenOptions opt;
-  opt.radius_edge_ratio = scene.mesh.radius_edge_ratio;
   opt.max_volume = detail::regular_tet_volume(h);
   detail::Extrusion x;
-  for (int attempt = 0; attempt < 2; ++attempt) {
+  double best = std::numeric_limits<double>::infinity();
+  const double deep = std::max(t, h);
+  std::vector<std::pair<double, double>> attempts;  // (slab depth, bound factor)
+  for (double tighten : {1.0, 0.85}) {              // a slab under half an edge deep only as the deep one
+    if (2 * t >= h) attempts.emplace_back(t, tighten);
+    if (deep > t) attempts.emplace_back(deep, tighten);
+  }
+  for (const auto& [depth, tighten] : attempts) {
+    in.z_bottom = -depth;
+    opt.radius_edge_ratio = std::max(1.1, tighten * scene.mesh.radius_edge_ratio);
     TetMesh free_mesh;
     try {
       free_mesh = tetrahedralize_plc(detail::prism_plc(in), opt);
     } catch (const std::invalid_argument& e) {
       throw SceneError(where(scene) + ": meshing the membrane failed (dots or tips too close?): " + e.what());
     }
-    x = detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
-    if (max_radius_edge_ratio(x.mesh) <= scene.mesh.radius_edge_ratio) break;
-    opt.radius_edge_ratio = std::max(1.1, 0.85 * opt.radius_edge_ratio);
+    detail::Extrusion trial =
+        detail::extrude_down(free_mesh.nodes, detail::faces_in_plane(free_mesh, 0, tol), t, nlayers);
+    const double ratio = max_radius_edge_ratio(trial.mesh);
+    if (ratio < best) {
+      best = ratio;
+      x = std::move(trial);
+    }
+    if (best <= scene.mesh.radius_edge_ratio) break;
   }
   TetMesh mesh = scene.mesh.order == 2 ? to_quadratic(x.mesh) : std::move(x.mesh);
 

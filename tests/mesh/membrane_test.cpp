@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <string>
+#include <utility>
 
 #include "mesh/quality.hpp"
 #include "tests/mesh/default_meshes.hpp"
@@ -27,6 +29,8 @@ Scene membrane(int order = 1, int refine = 0) {
 bool contains(const std::vector<int>& v, int x) { return std::find(v.begin(), v.end(), x) != v.end(); }
 
 bool contains(const std::set<int>& s, int x) { return s.count(x) > 0; }
+
+bool contains(const std::set<std::pair<long, long>>& s, std::pair<long, long> x) { return s.count(x) > 0; }
 
 Eigen::Vector3d node(const TetMesh& m, int i) { return m.nodes.row(i).transpose(); }
 
@@ -254,6 +258,40 @@ TEST(Membrane, BadInputGivesClearErrors) {
   bad.membrane.dots.push_back(bad.membrane.dots[3]);  // a duplicate dot
   EXPECT_THAT([&] { make_membrane_mesh(bad); }, ::testing::ThrowsMessage<SceneError>(HasSubstr("coincide")));
   EXPECT_THROW(make_membrane_mesh(load_scene("heart_patch")), SceneError);
+}
+
+// Coarse meshes with off-centre tips: a slab far thinner than the edge length used to give top
+// triangles of 0.4 deg (TetGen's Steiner points nearly collinear on the top facet), swept into
+// sliver prisms (min dihedral 0.1-0.8 deg) that made the FEM tens of times too stiff. Every
+// coarse mesh must now be sliver-free, full (the right volume) and a clean sweep: each bottom
+// node under a top node.
+TEST(Membrane, CoarseMeshesWithOffCentreTipsHaveNoSlivers) {
+  for (double h : {3.0, 4.5, 6.0})
+    for (const Eigen::Vector2d& tip :
+         {Eigen::Vector2d(10, 0), Eigen::Vector2d(-12, 8), Eigen::Vector2d(20, 0)}) {
+      Scene s = membrane();
+      s.mesh.edge_length = h;
+      const TetMesh m = make_membrane_mesh(s, {tip});
+      const std::string what = "edge " + std::to_string(h) + " tip (" + std::to_string(tip.x()) + ", " +
+                               std::to_string(tip.y()) + ")";
+      EXPECT_GT(dihedral_range(m).min_deg, 10.0) << what;
+      EXPECT_LT(max_radius_edge_ratio(m), 3.0) << what;
+      const double a = s.membrane.radius, t = s.membrane.thickness;
+      // The rim is a polygon of membrane_rim_segments sides: its area is the exact reference.
+      const int n = membrane_rim_segments(s);
+      const double polygon = 0.5 * n * a * a * std::sin(2 * std::numbers::pi / n);
+      EXPECT_NEAR(total_volume(m), polygon * t, 1e-9 * polygon * t) << what;
+      const auto& top = m.set("top");
+      const auto& bottom = m.set("bottom");
+      ASSERT_EQ(bottom.size(), top.size()) << what;
+      std::set<std::pair<long, long>> below;
+      for (int b : bottom) below.emplace(std::lround(1e6 * m.nodes(b, 0)), std::lround(1e6 * m.nodes(b, 1)));
+      for (int v : top)
+        ASSERT_TRUE(contains(
+            below, std::pair<long, long>(std::lround(1e6 * m.nodes(v, 0)), std::lround(1e6 * m.nodes(v, 1)))))
+            << what << ": no bottom node under top node " << v;
+      for (int tt = 0; tt < m.tet_count(); ++tt) ASSERT_GT(tet_volume(m, tt), 0) << what;
+    }
 }
 
 }  // namespace
