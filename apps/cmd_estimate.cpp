@@ -48,6 +48,9 @@ void run(const EstimateArgs& args) {
     if (!r.ok) {
       ++flagged;
       std::cerr << "estimate: frame " << f << " flagged (" << r.flag << "), last good values repeated\n";
+    } else if (r.reanchored) {
+      std::cerr << "estimate: frame " << f << " re-anchored: the jump persisted for "
+                << args.options.vision.reanchor_frames << " consistent frames, accepted as the new state\n";
     }
     out << r.frame << "," << r.force_fem << "," << r.force_fem_regularised << "," << r.force_roark << ","
         << r.load.x() << "," << r.load.y() << "\n";
@@ -68,6 +71,9 @@ const Command command(40, [](CLI::App& root) {
       "  force_fem_regularised: Tikhonov-regularised nodal loads that best explain the tracks, and where\n"
       "    they sit (load_x/y); force_roark: paper eq. 4.2/4.1 at that point from the most deflected node.\n"
       "Frames with non-finite or jumping tracks are flagged on stderr and repeat the last good values.\n"
+      "A jump (a node more than --max-jump from the last good frame) that persists is believed: after\n"
+      "--reanchor-frames consecutive frames that agree with each other (each within --max-jump of the\n"
+      "one before) the frame is accepted and becomes the new reference; a one-frame outlier stays flagged.\n"
       "Example: beatsim estimate --scene membrane --tracks tracks.csv -o forces.csv");
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--tracks", args->tracks, "Tracks CSV (from beatsim track dots)")
@@ -77,6 +83,10 @@ const Command command(40, [](CLI::App& root) {
   cmd->add_option("--max-jump", args->options.vision.max_jump,
                   "Flag a frame when a node moves more than this (mm) "
                   "from the last good frame")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--reanchor-frames", args->options.vision.reanchor_frames,
+                  "Accept a jump after this many consecutive consistent frames (1 = never flag jumps)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-displacement", args->options.vision.max_displacement,

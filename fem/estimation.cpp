@@ -47,6 +47,7 @@ EstimateRow MembraneEstimator::frame(int index, const Eigen::MatrixX3d& d,
   EstimateRow r;
   r.frame = index;
   r.force_fem = -v.total_force.z();
+  r.reanchored = v.reanchored;
   if (e.ok) {
     r.force_fem_regularised = e.force;
     r.load = e.location;

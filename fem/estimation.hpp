@@ -6,7 +6,9 @@
 //   force_fem_regularised and the load location: the regularised estimator (fem/force_estimator.hpp);
 //   force_roark: eq. 4.2 inverted at the located load from the most deflected tracked node
 //     (eq. 4.1 when the load is at that node).
-// Flagged frames (fem/vision_driven.hpp) repeat the last good values and carry the reason.
+// Flagged frames (fem/vision_driven.hpp) repeat the last good values and carry the reason; a jump
+// that persists for reanchor_frames consistent frames is accepted there (re-anchored), so one
+// bad jump does not flag every later frame.
 #pragma once
 
 #include <Eigen/Core>
@@ -32,6 +34,7 @@ struct EstimateOptions {
 struct EstimateRow {
   int frame = 0;
   bool ok = true;
+  bool reanchored = false;  // a jump that persisted was accepted here (VisionDrivenOptions::reanchor_frames)
   std::string flag;
   double force_fem = 0, force_fem_regularised = 0, force_roark = 0;  // N, along -z
   Eigen::Vector2d load = Eigen::Vector2d::Zero();                    // mm

@@ -1,6 +1,7 @@
 // beatsim estimate and beatsim compare, end to end through the executable (short runs).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -114,6 +115,39 @@ TEST(CompareCommand, WritesTheContractTableAndSummary) {
   EXPECT_TRUE(std::filesystem::exists(dir / "convergence.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "profiles.csv"));
   EXPECT_EQ(run_beatsim("compare --scene membrane --load-radii 50 -o '" + dir.string() + "'").exit_code, 2);
+}
+
+// A jump that persists (a dot re-identified 6 mm away for good) is flagged for two frames, then
+// re-anchored; later frames are good again instead of flagged until the track returns.
+TEST(EstimateCommand, APersistentJumpReanchorsInsteadOfStayingFlagged) {
+  const auto dir = test::scratch_dir("fem_estimate_jump");
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=6"});
+  const mesh::TetMesh m = mesh::make_mesh(scene);
+  const auto& dots = m.node_sets.at("dots");
+  std::ofstream t(dir / "tracks.csv");
+  t << "frame,node,x,y,z,valid\n";
+  for (int f = 0; f < 8; ++f)
+    for (std::size_t k = 0; k < dots.size(); ++k) {
+      Eigen::Vector3d x = m.nodes.row(dots[k]).transpose();
+      x.z() -= 0.05 * std::min(f, 3);
+      if (k == 5 && f >= 3) x.x() += 6.0;  // beyond --max-jump 5 from frame 3 on
+      t << f << "," << dots[k] << "," << x(0) << "," << x(1) << "," << x(2) << ",1\n";
+    }
+  t.close();
+  const auto r =
+      run_beatsim("estimate --scene membrane --set mesh.edge_length=6 --reanchor-frames 3 --tracks '" +
+                  (dir / "tracks.csv").string() + "' -o '" + (dir / "forces.csv").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("frame 3 flagged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frame 4 flagged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("frame 5 re-anchored"), std::string::npos) << r.err;
+  for (int f : {5, 6, 7})
+    EXPECT_EQ(r.err.find("frame " + std::to_string(f) + " flagged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(2 flagged frames)"), std::string::npos) << r.err;
+  EXPECT_EQ(run_beatsim("estimate --reanchor-frames 0 --tracks '" + (dir / "tracks.csv").string() + "' -o '" +
+                        (dir / "o.csv").string() + "'")
+                .exit_code,
+            2);
 }
 
 }  // namespace
