@@ -126,6 +126,46 @@ void run_compare(const mesh::Scene& scene, const CompareOptions& o, const std::f
     md << "| " << s.order << " | " << conv_refine[k] << " | " << s.nodes << " | " << s.dofs << " | "
        << 100 * s.centre_error << " | " << 100 * s.profile_error << " | " << s.seconds << " |\n";
   }
+  // The floor: centre deflection within 2 % of eq. 4.1 and profile within 2 % of eq. 4.2's
+  // maximum. Which meshes meet it, stated outright.
+  constexpr double kFloor = 0.02;
+  const auto meets = [&](const StudyPoint& s) {
+    return std::abs(s.centre_error) <= kFloor && std::abs(s.profile_error) <= kFloor;
+  };
+  int ok = 0;
+  const StudyPoint* worst = nullptr;
+  for (const auto& s : points) {
+    ok += meets(s) ? 1 : 0;
+    if (!worst || std::max(std::abs(s.centre_error), std::abs(s.profile_error)) >
+                      std::max(std::abs(worst->centre_error), std::abs(worst->profile_error)))
+      worst = &s;
+  }
+  md << "\n## The 2 % floor (centre and profile within 2 % of eqs. 4.1 / 4.2)\n\n"
+     << "This mesh (order " << scene.mesh.order << ", edge " << scene.mesh.edge_length << " mm / 2^"
+     << scene.mesh.refine << "): " << ok << " of " << points.size() << " configurations meet it";
+  if (worst)
+    md << "; worst at p = " << worst->load_radius << " mm, t = " << worst->thickness << " mm, tip "
+       << worst->tip_radius << " mm: centre " << 100 * worst->centre_error << " %, profile "
+       << 100 * worst->profile_error << " %";
+  md << ".\n\nConvergence meshes that meet it at p = 0: ";
+  bool any = false;
+  for (std::size_t k = 0; k < conv.size(); ++k)
+    if (meets(conv[k])) {
+      md << (any ? ", " : "") << "order " << conv[k].order << " refine " << conv_refine[k] << " ("
+         << conv[k].nodes << " nodes)";
+      any = true;
+    }
+  md << (any ? "" : "none") << ". Those that miss it: ";
+  any = false;
+  for (std::size_t k = 0; k < conv.size(); ++k)
+    if (!meets(conv[k])) {
+      md << (any ? ", " : "") << "order " << conv[k].order << " refine " << conv_refine[k] << " (centre "
+         << 100 * conv[k].centre_error << " %)";
+      any = true;
+    }
+  md << (any ? "" : "none")
+     << ". The session keeps the default mesh (order 2, refine 0): a finer one multiplies the "
+        "factor a 30 Hz solve must read.\n";
   md << "\nTables: force_deflection.csv, stiffness.csv, profiles.csv, convergence.csv.\n";
 }
 

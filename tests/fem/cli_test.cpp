@@ -111,7 +111,16 @@ TEST(CompareCommand, WritesTheContractTableAndSummary) {
       EXPECT_NEAR(row[4] / row[6], 1.0, 0.3);  // coarse mesh: same order as Roark
     }
   }
-  EXPECT_TRUE(std::filesystem::exists(dir / "summary.md"));
+  ASSERT_TRUE(std::filesystem::exists(dir / "summary.md"));
+  {  // the summary says outright which meshes meet the 2 % floor
+    std::ifstream md(dir / "summary.md");
+    std::stringstream buffer;
+    buffer << md.rdbuf();
+    const std::string text = buffer.str();
+    EXPECT_NE(text.find("## The 2 % floor"), std::string::npos) << text;
+    EXPECT_NE(text.find("configurations meet it"), std::string::npos) << text;
+    EXPECT_NE(text.find("Convergence meshes that meet it at p = 0: "), std::string::npos) << text;
+  }
   EXPECT_TRUE(std::filesystem::exists(dir / "convergence.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "profiles.csv"));
   EXPECT_EQ(run_beatsim("compare --scene membrane --load-radii 50 -o '" + dir.string() + "'").exit_code, 2);
