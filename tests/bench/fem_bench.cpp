@@ -67,8 +67,10 @@ struct Heart {
   mesh::TetMesh mesh;
   std::unique_ptr<VisionDrivenSolver> vision;
   Eigen::MatrixX3d d;
-  Eigen::MatrixXd unit;  // precomputed free-dof response to each tracked dof (superposition)
+  Eigen::MatrixXd unit;    // precomputed free-dof response to each tracked dof (superposition)
+  Eigen::MatrixXf unit_f;  // the same in float (VisionDrivenOptions::single_precision)
   Eigen::VectorXd u_free, u_con;
+  Eigen::VectorXf u_free_f, u_con_f;
   Heart() {
     scene = mesh::load_scene("heart_patch", {"mesh.order=1", "mesh.edge_length=1.7"});
     mesh = mesh::make_heart_patch_mesh(scene);
@@ -92,8 +94,10 @@ struct Heart {
     for (std::size_t j = 0; j < cols.size(); ++j)
       B.col(static_cast<Eigen::Index>(j)) = -m.K_IC().col(cols[j]);
     unit = m.solve_free(B);
+    unit_f = unit.cast<float>();
     u_free.setZero(unit.rows());
     u_con.setZero(static_cast<Eigen::Index>(cols.size()));
+    u_free_f.setZero(unit.rows());
     (void)nC;
   }
 };
@@ -264,19 +268,27 @@ void BM_HeartFrameSparseSolve(benchmark::State& state) {
   state.counters["trisolve_GBps"] =
       benchmark::Counter(2 * model.factor_bytes() / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_HeartFrameSparseSolve)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeartFrameSparseSolve)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // Heart patch, one frame by superposition of precomputed unit responses: u_I = U d (dense).
+// Arg 0: U in double, 1: U in float.
 void BM_HeartFrameUnitResponses(benchmark::State& state) {
   Heart& h = heart();
+  const bool single = state.range(0) == 1;
   for (Eigen::Index k = 0; k < h.d.rows(); ++k) h.u_con.segment<3>(3 * k) = h.d.row(k).transpose();
+  h.u_con_f = h.u_con.cast<float>();
   for (auto _ : state) {
-    h.u_free.noalias() = h.unit * h.u_con;
+    if (single) {
+      h.u_free_f.noalias() = h.unit_f * h.u_con_f;
+      h.u_free = h.u_free_f.cast<double>();
+    } else {
+      h.u_free.noalias() = h.unit * h.u_con;
+    }
     benchmark::DoNotOptimize(h.u_free.data());
   }
-  state.counters["unit_response_MB"] = 8.0 * static_cast<double>(h.unit.size()) / 1e6;
-  state.counters["GBps"] = benchmark::Counter(8.0 * static_cast<double>(h.unit.size()) / 1e9,
-                                              benchmark::Counter::kIsIterationInvariantRate);
+  const double bytes = (single ? 4.0 : 8.0) * static_cast<double>(h.unit.size());
+  state.counters["unit_response_MB"] = bytes / 1e6;
+  state.counters["GBps"] = benchmark::Counter(bytes / 1e9, benchmark::Counter::kIsIterationInvariantRate);
   // Check against the sparse solve (exact superposition).
   h.vision->frame(h.d);
   const FemModel& m = h.vision->model();
@@ -288,7 +300,7 @@ void BM_HeartFrameUnitResponses(benchmark::State& state) {
   }
   state.counters["rel_diff_vs_sparse"] = err / ref;
 }
-BENCHMARK(BM_HeartFrameUnitResponses)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeartFrameUnitResponses)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // CHOLMOD supernodal vs Eigen SimplicialLDLT vs Eigen CG on the same K_II (membrane, heart).
 void BM_SolverComparison(benchmark::State& state) {
