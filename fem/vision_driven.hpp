@@ -37,10 +37,11 @@ struct VisionDrivenOptions {
   FrameMethod method = FrameMethod::automatic;  // automatic: superposition when U fits in
   double max_superposition_bytes = 512e6;       // this many bytes and is no larger than the factor
   // Superposition with U and R stored in float: the product is memory-bound, so half the bytes is
-  // about half the time. Each stored entry rounds by at most 2^-24 (6e-8) relative and the products
-  // accumulate in float over 3|T| terms, so a frame differs from the double solve by ~1e-6
-  // relative (tests/fem/drivers_test.cpp bounds it), four orders below the tracking noise (0.015 mm
-  // on ~1 mm displacements). false: double storage, exact to rounding.
+  // half the time (default membrane: 1.1 ms instead of 2.5 ms CPU). Each stored entry rounds by at
+  // most 2^-24 (6e-8) relative and the products accumulate in float over 3|T| terms: a frame
+  // differs from the double solve by 1e-7 (field) and 2e-7 (force) relative there, bounded by
+  // tests/fem/drivers_test.cpp, five orders below the tracking noise (0.015 mm on ~1 mm). The
+  // reactions (the force estimate) are computed before the field. false: double storage.
   bool single_precision = true;
 };
 

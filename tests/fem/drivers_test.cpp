@@ -56,7 +56,8 @@ TEST(Indenter, RigidTipIsStifferThanThePressurePatchAndStifferOffCentre) {
 // each entry by 2^-24 and the float product adds at most n 2^-24 |U||u| (Higham, Accuracy and
 // Stability of Numerical Algorithms, 2002, eq. 3.11) with n = 3|T| terms, so with |T| <= 40 and
 // |U||u| within 10x of |U u| (mild cancellation) a frame stays within 1e-4 relative of the double
-// solve; measured ~1e-6. Tracking noise is 0.015 mm on ~1 mm, 1e-2 relative.
+// solve; measured 1.1e-7 here, 1e-7 (field) and 1.8e-7 (force) on the default membrane
+// (fem_bench). Tracking noise is 0.015 mm on ~1 mm, 1e-2 relative.
 constexpr double kFloatTolerance = 1e-4;
 
 class VisionDrivenPrecision : public ::testing::TestWithParam<bool> {};
