@@ -9,12 +9,15 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "fem/condensation.hpp"
+#include "fem/contact_condenser.hpp"
 #include "fem/model.hpp"
 #include "fem/vision_driven.hpp"
 #include "mesh/heart_patch.hpp"
@@ -32,13 +35,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 struct Membrane {
   mesh::Scene scene = mesh::load_scene("membrane");
   mesh::TetMesh mesh = mesh::make_mesh(scene);
-  std::unique_ptr<VisionDrivenSolver> vision, sparse;
+  std::unique_ptr<VisionDrivenSolver> vision, sparse, vision_double;
   Eigen::MatrixX3d d;
   Membrane() {
     VisionDrivenOptions o;
     o.method = FrameMethod::superposition;
     vision = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
                                                   mesh.node_sets.at("dots"), o);
+    o.single_precision = false;
+    vision_double = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
+                                                         mesh.node_sets.at("dots"), o);
     o.method = FrameMethod::sparse_solve;
     sparse = std::make_unique<VisionDrivenSolver>(mesh, scene.material, mesh.node_sets.at("clamp"),
                                                   mesh.node_sets.at("dots"), o);
@@ -61,8 +67,10 @@ struct Heart {
   mesh::TetMesh mesh;
   std::unique_ptr<VisionDrivenSolver> vision;
   Eigen::MatrixX3d d;
-  Eigen::MatrixXd unit;  // precomputed free-dof response to each tracked dof (superposition)
+  Eigen::MatrixXd unit;    // precomputed free-dof response to each tracked dof (superposition)
+  Eigen::MatrixXf unit_f;  // the same in float (VisionDrivenOptions::single_precision)
   Eigen::VectorXd u_free, u_con;
+  Eigen::VectorXf u_free_f, u_con_f;
   Heart() {
     scene = mesh::load_scene("heart_patch", {"mesh.order=1", "mesh.edge_length=1.7"});
     mesh = mesh::make_heart_patch_mesh(scene);
@@ -86,8 +94,10 @@ struct Heart {
     for (std::size_t j = 0; j < cols.size(); ++j)
       B.col(static_cast<Eigen::Index>(j)) = -m.K_IC().col(cols[j]);
     unit = m.solve_free(B);
+    unit_f = unit.cast<float>();
     u_free.setZero(unit.rows());
     u_con.setZero(static_cast<Eigen::Index>(cols.size()));
+    u_free_f.setZero(unit.rows());
     (void)nC;
   }
 };
@@ -96,10 +106,13 @@ Heart& heart() {
   return h;
 }
 
-// Arg 0: superposition of unit responses (the automatic choice), 1: per-frame sparse solve.
+// Arg 0: superposition of unit responses in float (the automatic choice), 1: per-frame sparse
+// solve, 2: superposition in double.
 void BM_MembraneVisionDrivenSolve(benchmark::State& state) {
   Membrane& m = membrane();
-  VisionDrivenSolver& v = state.range(0) == 0 ? *m.vision : *m.sparse;
+  VisionDrivenSolver& v = state.range(0) == 0   ? *m.vision
+                          : state.range(0) == 1 ? *m.sparse
+                                                : *m.vision_double;
   for (auto _ : state) {
     const VisionFrame& r = v.frame(m.d);
     benchmark::DoNotOptimize(r.total_force);
@@ -112,7 +125,25 @@ void BM_MembraneVisionDrivenSolve(benchmark::State& state) {
   state.counters["tets"] = m.mesh.tet_count();
   state.counters["factor_MB"] = model.factor_bytes() / 1e6;
 }
-BENCHMARK(BM_MembraneVisionDrivenSolve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MembraneVisionDrivenSolve)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
+
+// Float against the sparse double solve on the same frame: the rounding the float storage costs.
+void BM_MembraneFloatSuperpositionError(benchmark::State& state) {
+  Membrane& m = membrane();
+  for (auto _ : state) benchmark::DoNotOptimize(m.vision->frame(m.d).total_force);
+  m.sparse->frame(m.d);
+  const Eigen::VectorXd& a = m.vision->state().u;
+  const Eigen::VectorXd& b = m.sparse->state().u;
+  state.counters["field_rel_diff"] = (a - b).norm() / b.norm();
+  const Eigen::Vector3d fa = m.vision->frame(m.d).total_force, fb = m.sparse->frame(m.d).total_force;
+  state.counters["force_rel_diff"] = (fa - fb).norm() / fb.norm();
+}
+BENCHMARK(BM_MembraneFloatSuperpositionError)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The condensation onto the paper's 47 surface nodes (31 dots + 16 rim nodes).
 void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {
@@ -122,13 +153,85 @@ void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {
   Constraints bc;
   bc.clamp(m.mesh.node_sets.at("clamp")).clamp(S);
   const FemModel model(m.mesh, m.scene.material, bc);
+  std::vector<int> cidx;
+  for (int n : S)
+    for (int i = 0; i < 3; ++i) cidx.push_back(3 * model.constrained_index(n) + i);
+  Eigen::MatrixXd K;
   for (auto _ : state) {
-    const Eigen::MatrixXd K = condense(model, S);
+    if (state.range(0) == 0) {
+      K = condense(model, S);  // sparse right-hand sides, reach only
+    } else {                   // round 1: dense multi-RHS forward solve over the whole factor
+      Eigen::MatrixXd KIS(model.K_IC().rows(), static_cast<Eigen::Index>(cidx.size()));
+      for (std::size_t j = 0; j < cidx.size(); ++j)
+        KIS.col(static_cast<Eigen::Index>(j)) = model.K_IC().col(cidx[j]);
+      const Eigen::MatrixXd Y = model.forward_solve_free(KIS);
+      K = Y.transpose() * Y;
+    }
     benchmark::DoNotOptimize(K.data());
   }
   state.counters["nodes"] = static_cast<double>(S.size());
+  state.counters["dofs"] = model.dof_count();
 }
-BENCHMARK(BM_CondenseOntoThe47PaperNodes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CondenseOntoThe47PaperNodes)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->Iterations(3);
+
+// The 30 Hz session refresh on the default membrane as apps/fem_stage.hpp does it: clamp moved,
+// a contact load on three top nodes, one solve, then the local model on 6 contact nodes.
+//   Arg 0: unchanged contact set, ContactCondenser (cache hit): a solve plus O(|c|^2);
+//   Arg 1: a new contact set every refresh, ContactCondenser (miss: sparse compliance solves);
+//   Arg 2: a new set every refresh through make_local_model (the call the stage makes today);
+//   Arg 3: the local model alone for a new set (sparse compliance), no solve.
+void BM_SessionRefresh(benchmark::State& state) {
+  Membrane& m = membrane();
+  static const FemModel model(m.mesh, m.scene.material, Constraints{}.clamp(m.mesh.node_sets.at("clamp")));
+  FemState s = model.make_state();
+  // Contact sets: the 6 free top nodes nearest points along a diameter.
+  std::vector<std::vector<int>> sets;
+  const auto& top = m.mesh.node_sets.at("top");
+  for (int k = 0; k < 64; ++k) {
+    const Eigen::Vector2d p(-25 + 50.0 * k / 63, 3.0);
+    std::vector<std::pair<double, int>> near;
+    for (int n : top)
+      if (model.constrained_index(n) < 0)
+        near.emplace_back((m.mesh.nodes.row(n).head<2>().transpose() - p).norm(), n);
+    std::partial_sort(near.begin(), near.begin() + 6, near.end());
+    std::vector<int> c;
+    for (int i = 0; i < 6; ++i) c.push_back(near[static_cast<std::size_t>(i)].second);
+    sets.push_back(c);
+  }
+  ContactCondenser condenser(model, 16);
+  Eigen::VectorXd u_con(static_cast<Eigen::Index>(model.constrained_dofs().size()));
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model.dof_count());
+  const int mode = static_cast<int>(state.range(0));
+  std::size_t i = 0;
+  LocalModel lm;
+  for (auto _ : state) {
+    const std::vector<int>& c = sets[mode == 0 ? 0 : i % sets.size()];
+    ++i;
+    if (mode != 3) {
+      const double t = 0.033 * static_cast<double>(i);
+      for (Eigen::Index k = 0; k < u_con.size(); k += 3) u_con.segment<3>(k) << 0, 0, 0.5 * std::sin(6 * t);
+      f.setZero();
+      for (int a = 0; a < 3; ++a) f(3 * c[static_cast<std::size_t>(a)] + 2) = -0.1;
+      model.solve(u_con, f, s);
+    }
+    lm = mode <= 1 ? condenser.local_model(s, c, f, 0) : make_local_model(model, s, c, f, 0);
+    benchmark::DoNotOptimize(lm.stiffness.data());
+  }
+  state.counters["cache_hits"] = static_cast<double>(condenser.hits());
+  state.counters["cache_misses"] = static_cast<double>(condenser.misses());
+}
+BENCHMARK(BM_SessionRefresh)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime();
 
 void BM_LocalModelForce(benchmark::State& state) {
   Membrane& m = membrane();
@@ -165,19 +268,27 @@ void BM_HeartFrameSparseSolve(benchmark::State& state) {
   state.counters["trisolve_GBps"] =
       benchmark::Counter(2 * model.factor_bytes() / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_HeartFrameSparseSolve)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeartFrameSparseSolve)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // Heart patch, one frame by superposition of precomputed unit responses: u_I = U d (dense).
+// Arg 0: U in double, 1: U in float.
 void BM_HeartFrameUnitResponses(benchmark::State& state) {
   Heart& h = heart();
+  const bool single = state.range(0) == 1;
   for (Eigen::Index k = 0; k < h.d.rows(); ++k) h.u_con.segment<3>(3 * k) = h.d.row(k).transpose();
+  h.u_con_f = h.u_con.cast<float>();
   for (auto _ : state) {
-    h.u_free.noalias() = h.unit * h.u_con;
+    if (single) {
+      h.u_free_f.noalias() = h.unit_f * h.u_con_f;
+      h.u_free = h.u_free_f.cast<double>();
+    } else {
+      h.u_free.noalias() = h.unit * h.u_con;
+    }
     benchmark::DoNotOptimize(h.u_free.data());
   }
-  state.counters["unit_response_MB"] = 8.0 * static_cast<double>(h.unit.size()) / 1e6;
-  state.counters["GBps"] = benchmark::Counter(8.0 * static_cast<double>(h.unit.size()) / 1e9,
-                                              benchmark::Counter::kIsIterationInvariantRate);
+  const double bytes = (single ? 4.0 : 8.0) * static_cast<double>(h.unit.size());
+  state.counters["unit_response_MB"] = bytes / 1e6;
+  state.counters["GBps"] = benchmark::Counter(bytes / 1e9, benchmark::Counter::kIsIterationInvariantRate);
   // Check against the sparse solve (exact superposition).
   h.vision->frame(h.d);
   const FemModel& m = h.vision->model();
@@ -189,7 +300,7 @@ void BM_HeartFrameUnitResponses(benchmark::State& state) {
   }
   state.counters["rel_diff_vs_sparse"] = err / ref;
 }
-BENCHMARK(BM_HeartFrameUnitResponses)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HeartFrameUnitResponses)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 // CHOLMOD supernodal vs Eigen SimplicialLDLT vs Eigen CG on the same K_II (membrane, heart).
 void BM_SolverComparison(benchmark::State& state) {
