@@ -146,6 +146,7 @@ struct SessionRunner::Impl {
   LatestValue<ViewSurface> view_surface;
   LatestValue<ViewStatus> view_status;
 
+  std::atomic<std::uint64_t> models_published{0};  // by the model thread, for the measured FEM rate
   std::atomic<std::uint64_t> frame_count{0}, frames_invalid{0}, frames_skipped{0}, solves{0};
   double track_sum = 0, track_max = 0, solve_sum = 0, solve_max = 0;  // owned by their thread
   std::uint64_t contact_ticks = 0;
@@ -248,12 +249,18 @@ void SessionRunner::start() {
 
   ServoConfig servo = cfg.servo;
   s.epoch = servo.epoch = monotonic_seconds();
-  s.device.open();
+  // The loop checks its config before the device is opened, so a bad rate leaves the device closed.
   s.pipeline = std::make_unique<HapticPipeline>(s.device.limits(), cfg.pipeline, 1 / servo.rate);
   s.loop = std::make_unique<ServoLoop>(s.device, *s.pipeline, *s.models, servo, &s.feedback);
+  s.device.open();
 
   // Page faults stall a real-time thread: lock the process in memory when permitted.
+  // Not under AddressSanitizer: its shadow memory is terabytes of reserved address space.
+#if defined(__SANITIZE_ADDRESS__)
+  s.memory_locked = false;
+#else
   s.memory_locked = servo.realtime && mlockall(MCL_CURRENT | MCL_FUTURE) == 0;
+#endif
   s.have_jiffies = cpu_jiffies(s.steal0, s.total0);
   const std::vector<int> cpus = allowed_cpus();
   const bool pin = cfg.pin_cpus && cpus.size() >= 2;
@@ -288,7 +295,7 @@ void SessionRunner::start() {
       }
     });
   }
-  s.servo_thread = std::thread([this, &s, servo, servo_cpu, duration] {
+  s.servo_thread = std::thread([this, &s, servo_cpu, duration] {
     if (servo_cpu >= 0) {
       char text[160];
       int n = std::snprintf(text, sizeof text, "CPU %d (pinned; vision/FEM/logger on", servo_cpu);
@@ -311,7 +318,6 @@ void SessionRunner::start() {
     const double rq1 = runqueue_ms_of_this_thread();
     s.runqueue_ms = rq0 >= 0 && rq1 >= 0 ? rq1 - rq0 : -1;
     s.nivcsw = involuntary_switches() - iv0;
-    (void)servo;
     loop_done_.store(true, std::memory_order_release);
   });
 
@@ -374,6 +380,7 @@ void SessionRunner::start() {
           v.refresh_ms = (monotonic_seconds() - t0) * 1e3;
           s.models->publish();
           s.view_surface.publish();
+          s.models_published.fetch_add(1, std::memory_order_relaxed);
           ++seq;
         }
         const double ms = (monotonic_seconds() - t0) * 1e3;
@@ -420,11 +427,12 @@ void SessionRunner::start() {
         const double dt = t - rate_t;
         status.haptic_hz = static_cast<double>(status.ticks - rate_ticks) / dt;
         status.vision_fps = static_cast<double>(status.frames - rate_frames) / dt;
-        status.fem_hz = static_cast<double>(s.view_surface.published() - rate_solves) / dt;
+        status.fem_hz =
+            static_cast<double>(s.models_published.load(std::memory_order_relaxed) - rate_solves) / dt;
         rate_t = t;
         rate_ticks = status.ticks;
         rate_frames = status.frames;
-        rate_solves = s.view_surface.published();
+        rate_solves = s.models_published.load(std::memory_order_relaxed);
         next_rate = t + 0.5;
       }
       s.view_status.publish(status);
@@ -515,12 +523,18 @@ SessionSummary SessionRunner::wait() {
     if (s.have_jiffies && cpu_jiffies(steal1, total1) && total1 > s.total0)
       r.steal_fraction = (steal1 - s.steal0) / (total1 - s.total0);
     const TimingStats& t = r.timing;
+    std::int64_t long_gaps = 0;
     if (s.probe_ran) {
       r.probe_stalls = static_cast<std::int64_t>(s.probe_gaps.size() + s.probe_gaps_dropped);
-      for (const auto& [b, e] : s.probe_gaps)
+      double stalled = 0;
+      for (const auto& [b, e] : s.probe_gaps) {
         r.probe_stall_ms_max = std::max(r.probe_stall_ms_max, (e - b) * 1e3);
+        stalled += e - b;
+      }
+      r.probe_stalled_fraction = r.duration > 0 ? std::min(1.0, stalled / r.duration) : -1;
       // A window counts as a CPU stall when the spinner was off the CPU for at least half of it.
       r.late_in_cpu_stall = r.missed_in_cpu_stall = 0;
+      for (const Impl::Window& w : s.servo_windows) long_gaps += w.missed && w.end - w.begin > 0.05;
       std::size_t g = 0;
       for (const Impl::Window& w : s.servo_windows) {
         while (g < s.probe_gaps.size() && s.probe_gaps[g].second < w.begin) ++g;
@@ -547,11 +561,16 @@ SessionSummary SessionRunner::wait() {
       if (r.probe_stalls >= 0 && n > 0 && n < static_cast<int>(sizeof why))
         std::snprintf(
             why + n, sizeof why - static_cast<std::size_t>(n),
-            "; an idle spinner on the servo CPU was itself stopped during %lld of the late and %lld of "
-            "the missed ticks (the CPU was taken from every thread of ours: hypervisor or kernel; %lld "
-            "spinner stalls over 0.5 ms, longest %.1f ms)",
+            "; an idle (SCHED_IDLE) spinner on the servo CPU was off that CPU during %lld of the late and "
+            "%lld "
+            "of the missed ticks, while it was off it %.0f %% of the session (%lld stalls over 0.5 ms, "
+            "longest "
+            "%.1f ms): the CPU was taken by other processes' kernel work (this kernel is PREEMPT_NONE, so a "
+            "process inside a system call delays even a SCHED_FIFO wake-up) or by the hypervisor (%lld gaps "
+            "over 50 ms, which stop every thread of the VM)",
             static_cast<long long>(r.late_in_cpu_stall), static_cast<long long>(r.missed_in_cpu_stall),
-            static_cast<long long>(r.probe_stalls), r.probe_stall_ms_max);
+            100 * r.probe_stalled_fraction, static_cast<long long>(r.probe_stalls), r.probe_stall_ms_max,
+            static_cast<long long>(long_gaps));
       r.missed_reason = why;
     }
     if (s.log && !s.log.flush()) throw std::runtime_error(s.cfg.log.string() + ": write failed");
