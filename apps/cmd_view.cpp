@@ -1,7 +1,8 @@
 // beatsim view: a live training session on the FEM model, drawn by the VTK viewer. The session
 // (haptic::SessionRunner: vision, FEM and 1 kHz servo threads) runs in the background; the viewer
 // polls its snapshot at <= --fps and updates the surface in place. apps/ only wires: the stages
-// are apps/fem_stage.hpp and apps/vision_stage.hpp, the devices haptic's, the scene render's.
+// come from apps/session_stage.hpp (as for beatsim session), the devices are haptic's, the scene
+// render's.
 #ifdef BEATSIM_WITH_VTK
 #include <time.h>
 
@@ -17,8 +18,8 @@
 
 #include "apps/command.hpp"
 #include "apps/fem_stage.hpp"
+#include "apps/session_stage.hpp"
 #include "apps/view_frame.hpp"
-#include "apps/vision_stage.hpp"
 #include "fem/roark.hpp"
 #include "haptic/input_device.hpp"
 #include "haptic/scripted_device.hpp"
@@ -30,7 +31,6 @@
 #include "render/interactive_stylus.hpp"
 #include "render/session.hpp"
 #include "render/viewer.hpp"
-#include "vision/rig.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -105,60 +105,36 @@ void run(const ViewArgs& a) {
   if (a.vision != "twin" && a.vision != "scripted")
     throw std::invalid_argument("--vision '" + a.vision + "': expected twin or scripted");
 
+  // The model stage and its vision, wired once for `beatsim session` and this viewer
+  // (apps/session_stage.hpp): the twin's stereo frames tracked at the camera rate drive the FEM
+  // (membrane: dot tracker, clamp held; heart patch: SSD tracker, base held), or with --vision
+  // scripted the membrane's clamp moved by the scripted beat.
+  SessionStageOptions so;
+  so.vision = a.vision;
+  so.contact_nodes = a.contact_nodes;
+  SessionStages stages = make_session_stages(scene, so, &std::cerr);
+  const mesh::TetMesh* model_mesh = nullptr;
+  if (const auto* v = dynamic_cast<const FemVisionStage*>(stages.model.get()))
+    model_mesh = &v->solver().model().mesh();
+  else if (const auto* f = dynamic_cast<const FemMembraneStage*>(stages.model.get()))
+    model_mesh = &f->model().mesh();
+  if (model_mesh == nullptr) throw std::logic_error("view: the session's model stage has no FEM mesh");
+  const mesh::TetMesh& mesh = *model_mesh;
+  haptic::ModelStage* stage = stages.model.get();
+  const haptic::FrameSource* frames = stages.frames.get();
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
-  mesh::TetMesh m = mesh::make_mesh(scene);
   const double beat_radius =
       membrane ? scene.membrane.radius : std::min(scene.heart.length, scene.heart.width) / 2;
   double top_z = -1e9;  // the top under the centre: where the scripted hands press
   {
     double best = 1e18;
-    for (int node : m.set("top")) {
-      const double r = m.nodes.row(node).head<2>().norm();
-      if (r < best) best = r, top_z = m.nodes(node, 2);
+    for (int node : mesh.set("top")) {
+      const double r = mesh.nodes.row(node).head<2>().norm();
+      if (r < best) best = r, top_z = mesh.nodes(node, 2);
     }
   }
-  std::cerr << "view: " << scene.name << ", " << m.tet_count() << " tets, " << m.node_count() << " nodes\n";
-  // The model stage and its vision, wired as `beatsim session` wires them (apps/fem_stage.hpp,
-  // apps/vision_stage.hpp): the twin's stereo frames tracked at the camera rate drive the FEM
-  // (membrane: dot tracker, clamp held; heart patch: SSD tracker, base held), or with
-  // --vision scripted the FEM's clamp (heart patch: its base) moved by the scripted beat.
-  std::unique_ptr<haptic::ModelStage> stage;
-  std::unique_ptr<haptic::FrameSource> frames;
-  const mesh::TetMesh* model_mesh = nullptr;
-  if (a.vision == "twin") {
-    if (scene.rig.empty())
-      throw std::invalid_argument(scene.source.string() + ": --vision twin needs the scene's rig");
-    const vision::StereoRig rig = vision::read_rig(scene.rig.string());
-    std::unique_ptr<FemVisionStage> fem;
-    if (membrane) {
-      StereoLoop loop = render_beating_membrane(scene, rig, 25, scene.rates.camera, 1.5, 2,
-                                                &std::cerr);  // session's defaults
-      const std::vector<int>& dots = m.set("dots");
-      frames = std::make_unique<DotTrackedFrames>(rig, scene.membrane.dots, std::move(loop));
-      fem =
-          std::make_unique<FemVisionStage>(m, scene.material, m.set("clamp"), dots, a.contact_nodes,
-                                           "membrane, clamp held, " + std::to_string(dots.size()) + " dots");
-    } else {
-      const std::vector<int>& tracked = m.set("tracked");
-      std::vector<Eigen::Vector2d> uv, seeds;
-      for (int n : tracked) uv.emplace_back(m.nodes(n, 0), m.nodes(n, 1));
-      StereoLoop loop = render_beating_heart(scene, rig, 25, scene.rates.camera, 2, uv, seeds, &std::cerr);
-      frames = std::make_unique<SsdTrackedFrames>(rig, std::move(seeds), std::move(loop));
-      fem = std::make_unique<FemVisionStage>(
-          m, scene.material, m.set("base"), tracked, a.contact_nodes,
-          "heart patch, base held, " + std::to_string(tracked.size()) + " tracked surface points");
-    }
-    model_mesh = &fem->solver().model().mesh();
-    stage = std::move(fem);
-  } else {
-    // The heart patch is held at its base the way the membrane is held at its rim.
-    if (!membrane) m.node_sets["clamp"] = m.set("base");
-    auto fem = std::make_unique<FemMembraneStage>(std::move(m), scene.material,
-                                                  haptic::beating_rim(beat_radius), a.contact_nodes);
-    model_mesh = &fem->model().mesh();
-    stage = std::move(fem);
-  }
-  const mesh::TetMesh& mesh = *model_mesh;
+  std::cerr << "view: " << scene.name << ", " << mesh.tet_count() << " tets, " << mesh.node_count()
+            << " nodes\n";
 
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
@@ -200,7 +176,7 @@ void run(const ViewArgs& a) {
     fs::create_directories(a.record);
     cfg.log = fs::path(a.record) / "session.csv";
   }
-  haptic::SessionRunner runner(*device, *stage, cfg, frames.get(), &std::cerr);
+  haptic::SessionRunner runner(*device, *stage, cfg, stages.frames.get(), &std::cerr);
   if (input) input->set_pose(Eigen::Vector3d(0, 0, top_z + 10));
   runner.start();
   haptic::SessionSnapshot snap;
@@ -365,8 +341,9 @@ const Command command(60, [](CLI::App& root) {
       "(as `beatsim session`): the digital twin's beating tissue seen by the stereo rig and tracked at\n"
       "the camera rate (membrane: dots, clamp held; heart patch: SSD, base held) drives the FEM\n"
       "(apps/fem_stage.hpp), whose local model the 1 kHz haptic loop renders; --vision scripted skips\n"
-      "the twin and moves the clamp (heart patch: base) by a scripted beat. The FEM surface is redrawn\n"
-      "in place at <= --fps, coloured by displacement magnitude (mm) with a scalar bar; tracked dots\n"
+      "the twin and moves the membrane's clamp by a scripted beat (membrane only). The FEM surface\n"
+      "is redrawn in place at <= --fps, coloured by displacement magnitude (mm) with a scalar bar; tracked "
+      "dots\n"
       "(white; red = lost), the stylus, its proxy and the force (N) as an arrow; the heads-up line\n"
       "shows the measured vision fps, FEM Hz, haptic Hz and the force; a warning above --safe-limit.\n"
       "On screen the stylus is yours (--device interactive): arrows, a/z and Ctrl+drag move it;\n"
@@ -383,7 +360,7 @@ const Command command(60, [](CLI::App& root) {
                   "interactive (default on screen), phantom-sim (default off screen) or scripted:FILE");
   cmd->add_option("--vision", args->vision,
                   "twin: the digital twin's beating tissue, tracked (dots / SSD), drives the FEM; scripted: "
-                  "the FEM's clamp (heart patch: base) moved by a scripted beat, no vision (fast start)")
+                  "the membrane's clamp moved by a scripted beat, no vision (fast start)")
       ->capture_default_str();
   cmd->add_flag("--offscreen", args->offscreen, "Render without a window (a device drives the stylus)");
   cmd->add_option("--screenshot", args->screenshot, "PNG of the frame at --time (off screen)");
