@@ -16,10 +16,15 @@ inline std::filesystem::path data_dir() {
   return BEATSIM_DATA_DIR;
 }
 
-// A fresh scratch directory for one test, under the build tree.
+// A fresh scratch directory `name` of the running test. It lives under a folder named after the
+// test, because ctest -j runs tests in parallel processes and two tests asking for the same name
+// must not clear each other's files.
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const char* env = std::getenv("BEATSIM_TEST_TMP");
-  std::filesystem::path dir = std::filesystem::path(env ? env : "/tmp/beatsim-tests") / name;
+  std::filesystem::path dir = env ? env : "/tmp/beatsim-tests";
+  if (const auto* info = ::testing::UnitTest::GetInstance()->current_test_info())
+    dir /= std::string(info->test_suite_name()) + "." + info->name();
+  dir /= name;
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
