@@ -324,7 +324,8 @@ Result trajectory(const Options& o) {
      << " frames valid)\n";
   if (o.charts && tr.truth.allFinite()) {
     const auto files =
-        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, tr.truth, tr.valid);
+        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, tr.truth, tr.valid,
+                                        recorded ? "commanded (robot)" : "true (twin)");
     for (const auto& f : files) {
       md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
       r.files.push_back(f);
@@ -423,7 +424,8 @@ Result beating(const Options& o) {
      << st.respiration_hz << " Hz\n";
   if (o.charts) {
     const auto files =
-        render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid);
+        render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid,
+                                        recorded ? "no truth (recorded frames)" : "true (twin)");
     for (const auto& f : files) {
       md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
       r.files.push_back(f);
