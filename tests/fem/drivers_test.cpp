@@ -133,11 +133,17 @@ TEST_P(VisionDrivenPrecision, SuperpositionOfUnitResponsesEqualsTheSparseSolve) 
 INSTANTIATE_TEST_SUITE_P(DoubleAndFloat, VisionDrivenPrecision, ::testing::Bool(),
                          [](const auto& p) { return p.param ? "float" : "double"; });
 
-TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
-  const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
+// Six top nodes within 20 mm of the centre: the tracked set of the bad-frame tests.
+std::vector<int> six_tracked_near_centre(const mesh::TetMesh& m) {
   std::vector<int> tracked;
   for (int n : m.node_sets.at("top"))
     if (m.nodes.row(n).head<2>().norm() < 20 && tracked.size() < 6) tracked.push_back(n);
+  return tracked;
+}
+
+TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
+  const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
+  const std::vector<int> tracked = six_tracked_near_centre(m);
   VisionDrivenOptions opt;
   opt.max_jump = 1.0;
   VisionDrivenSolver vd(m, kRubber, m.node_sets.at("clamp"), tracked, opt);
@@ -176,9 +182,7 @@ TEST(VisionDriven, FlagsBadFramesAndKeepsTheLastGoodState) {
 // believed: the track re-anchors there instead of staying flagged until it comes back.
 TEST(VisionDriven, ReanchorsAfterAPersistentJumpAndRejectsOutliers) {
   const mesh::TetMesh m = test::disc_mesh(39, 1.6, 6, 1);
-  std::vector<int> tracked;
-  for (int n : m.node_sets.at("top"))
-    if (m.nodes.row(n).head<2>().norm() < 20 && tracked.size() < 6) tracked.push_back(n);
+  const std::vector<int> tracked = six_tracked_near_centre(m);
   VisionDrivenOptions opt;
   opt.max_jump = 1.0;
   opt.reanchor_frames = 3;
