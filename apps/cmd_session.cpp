@@ -5,6 +5,7 @@
 
 #include "apps/command.hpp"
 #include "apps/session_stage.hpp"
+#include "apps/volume_output.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/session.hpp"
 #include "haptic/simulated_phantom.hpp"
@@ -36,6 +37,8 @@ struct SessionArgs {
   int supersample = 2;
   bool no_pin = false;
   bool no_probe = false;
+  std::string vtk;       // volume output directory
+  double vtk_rate = 10;  // Hz of session time, 0: every FEM refresh
 };
 
 void run(const SessionArgs& args) {
@@ -76,6 +79,12 @@ void run(const SessionArgs& args) {
   std::unique_ptr<haptic::ModelStage>& stage = stages.model;
   std::unique_ptr<haptic::FrameSource>& frames = stages.frames;
   haptic::ModelStage& model = *stage;
+#ifdef BEATSIM_WITH_VTK
+  std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
+  if (!args.vtk.empty()) volume = attach_volume_recorder(model, args.vtk, args.vtk_rate);
+#else
+  if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
+#endif
   haptic::SessionConfig cfg;
   cfg.duration = args.duration;
   cfg.camera_rate = scene.rates.camera;
@@ -103,6 +112,13 @@ void run(const SessionArgs& args) {
             << ", " << cfg.camera_rate << " Hz\n";
   const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr, frames.get());
   if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
+#ifdef BEATSIM_WITH_VTK
+  if (volume) {
+    volume->close();
+    std::cout << "volume " << volume->pvd_file().string() << ": " << volume->written() << " steps ("
+              << volume->dropped() << " dropped: writer behind)\n";
+  }
+#endif
   const auto& t = s.timing;
   std::cout << "model refresh " << s.solve_ms_mean << " ms mean, " << s.solve_ms_max << " ms max; tracking "
             << s.track_ms_mean << " ms mean, " << s.track_ms_max << " ms max; " << s.frames << " frames ("
@@ -147,7 +163,11 @@ const Command command(60, [](CLI::App& root) {
       "around the stylus were seen. The servo thread is pinned to its own CPU (--no-pin: not) with an\n"
       "idle spinner beside it; the summary's missed_note says what took the CPU when ticks were late.\n"
       "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
-      "--summary summary.json");
+      "--summary summary.json --vtk out/volume\n"
+#ifdef BEATSIM_WITH_VTK
+          + std::string(volume_output_help())
+#endif
+  );
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
   cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
@@ -185,6 +205,11 @@ const Command command(60, [](CLI::App& root) {
                   "one CPU; 50 frees it at the price of late ticks under load), us")
       ->capture_default_str();
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
+      ->capture_default_str();
+  cmd->add_option("--vtk", args->vtk,
+                  "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
+  cmd->add_option("--vtk-rate", args->vtk_rate,
+                  "Volume steps per session second at most (0: every refresh), Hz")
       ->capture_default_str();
   cmd->callback([args] { run(*args); });
 });

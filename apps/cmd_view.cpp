@@ -20,6 +20,7 @@
 #include "apps/fem_stage.hpp"
 #include "apps/session_stage.hpp"
 #include "apps/view_frame.hpp"
+#include "apps/volume_output.hpp"
 #include "fem/roark.hpp"
 #include "haptic/input_device.hpp"
 #include "haptic/scripted_device.hpp"
@@ -41,7 +42,8 @@ struct ViewArgs {
   std::string device;  // empty: interactive on screen, phantom-sim off screen
   std::string vision = "twin";
   bool offscreen = false;
-  std::string screenshot, frames, record, summary;
+  std::string screenshot, frames, record, summary, vtk;
+  double vtk_rate = 10;  // Hz of session time, 0: every FEM refresh
   double duration = 4.0;
   double fps = 30.0;
   double time = -1;
@@ -121,6 +123,8 @@ void run(const ViewArgs& a) {
   if (model_mesh == nullptr) throw std::logic_error("view: the session's model stage has no FEM mesh");
   const mesh::TetMesh& mesh = *model_mesh;
   haptic::ModelStage* stage = stages.model.get();
+  std::unique_ptr<render::VolumeRecorder> volume;  // declared after the stage: closed before it goes
+  if (!a.vtk.empty()) volume = attach_volume_recorder(*stage, a.vtk, a.vtk_rate);
   const haptic::FrameSource* frames = stages.frames.get();
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
   const double beat_radius =
@@ -304,6 +308,11 @@ void run(const ViewArgs& a) {
     runner.stop();
   }
   const haptic::SessionSummary s = runner.wait();
+  if (volume) {
+    volume->close();
+    std::cout << "volume " << volume->pvd_file().string() << ": " << volume->written() << " steps ("
+              << volume->dropped() << " dropped: writer behind)\n";
+  }
   // Frame figures: the viewer thread's update + render + glFinish (wall), and its CPU time (the
   // GL driver's own threads, llvmpipe under Xvfb, are not in it).
   const double p50 = percentile(timer.wall_ms, 0.5), p99 = percentile(timer.wall_ms, 0.99);
@@ -354,7 +363,8 @@ const Command command(60, [](CLI::App& root) {
       "s: phantom-sim (a simulated PHANToM pressing every 4 s) or scripted:FILE (CSV t_s,x_mm,y_mm,z_mm);\n"
       "--screenshot, PNG --frames, --record (the loop's 1 kHz log, surface and dot series), --summary\n"
       "(frame ms p50/p99 and session figures, JSON). The twin renders its frames first (~10 s).\n"
-      "Example: xvfb-run -a beatsim view --scene heart_patch --offscreen --screenshot view.png");
+      "Example: xvfb-run -a beatsim view --scene heart_patch --offscreen --screenshot view.png\n" +
+          std::string(volume_output_help()));
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device,
                   "interactive (default on screen), phantom-sim (default off screen) or scripted:FILE");
@@ -367,6 +377,11 @@ const Command command(60, [](CLI::App& root) {
   cmd->add_option("--frames", args->frames, "Directory for a PNG sequence frame_000000.png ... (off screen)");
   cmd->add_option("--record", args->record, "Session directory to record (see beatsim replay/report)");
   cmd->add_option("--summary", args->summary, "JSON of the frame times and session rates");
+  cmd->add_option("--vtk", args->vtk,
+                  "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
+  cmd->add_option("--vtk-rate", args->vtk_rate,
+                  "Volume steps per session second at most (0: every refresh), Hz")
+      ->capture_default_str();
   cmd->add_option("--duration", args->duration, "Off-screen session length, s")->capture_default_str();
   cmd->add_option("--fps", args->fps, "Viewer frames per second, at most 30")->capture_default_str();
   cmd->add_option("--time", args->time, "Session time of the --screenshot, s (default: mid session)");

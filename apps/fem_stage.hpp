@@ -13,6 +13,7 @@
 #pragma once
 
 #include <algorithm>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -136,6 +137,7 @@ class FemMembraneStage final : public haptic::ModelStage {
       }
     }
     model_.solve(u_con_, loads_, state_);
+    if (on_state_) on_state_(t, state_);
     if (out.surface.positions.size() != surface_.positions.size()) out.surface = surface_;
     positions_.resize(surface_.positions.size());
     for (int v = 0; v < surface_.vertex_count(); ++v) positions_[v] = deformed(v);
@@ -151,6 +153,11 @@ class FemMembraneStage final : public haptic::ModelStage {
     return "fem (FemModel, " + std::to_string(model_.mesh().node_count()) + " nodes, order " +
            std::to_string(model_.mesh().order()) + ", clamp moved by the scripted beat)";
   }
+
+  // Recording hook (e.g. render::VolumeRecorder::offer): called in the model thread after each
+  // good solve with the session time and the full state; it must not block.
+  using StateHook = std::function<void(double t, const fem::FemState& state)>;
+  void on_state(StateHook hook) { on_state_ = std::move(hook); }
 
   const fem::FemModel& model() const { return model_; }
   const fem::FemState& state() const { return state_; }
@@ -175,6 +182,7 @@ class FemMembraneStage final : public haptic::ModelStage {
   std::vector<Eigen::Vector3d> positions_;
   std::vector<int> contact_;
   fem::ContactCondenser condenser_;
+  StateHook on_state_;
 };
 
 // The vision-driven stage: each tracked frame's measured displacements (point - its position in
@@ -222,6 +230,7 @@ class FemVisionStage final : public haptic::ModelStage {
       return false;
     }
     const fem::FemState& st = driven_.state();
+    if (on_state_) on_state_(frame.time, st);
     positions_.resize(surface_.positions.size());
     for (int v = 0; v < surface_.vertex_count(); ++v)
       positions_[static_cast<std::size_t>(v)] =
@@ -255,6 +264,11 @@ class FemVisionStage final : public haptic::ModelStage {
            " tracked nodes as Dirichlet " +
            (driven_.uses_superposition() ? "by superposition" : "by sparse solve") + ")";
   }
+  // Recording hook (e.g. render::VolumeRecorder::offer): called in the model thread after each
+  // good solve with the session time and the full state; it must not block.
+  using StateHook = std::function<void(double t, const fem::FemState& state)>;
+  void on_state(StateHook hook) { on_state_ = std::move(hook); }
+
   const fem::VisionDrivenSolver& solver() const { return driven_; }
   const haptic::Surface& surface() const { return surface_; }
   const std::vector<int>& contact() const { return contact_; }
@@ -279,6 +293,7 @@ class FemVisionStage final : public haptic::ModelStage {
   std::vector<int> contact_;
   fem::ContactCondenser condenser_;
   std::uint64_t flagged_ = 0;
+  StateHook on_state_;
 };
 
 }  // namespace beatsim::app
