@@ -12,3 +12,9 @@ vtk_module_autoinit(TARGETS render_integration_tests MODULES ${VTK_LIBRARIES})
 beatsim_test(NAME render_view_frame_tests LABEL integration
   SOURCES view_frame_test.cpp
   DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh)
+# The FEM volume output (--vtk, apps/volume_output.hpp) on a real FEM stage and end to end.
+beatsim_test(NAME render_volume_tests LABEL integration
+  SOURCES volume_output_test.cpp
+  DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh ${VTK_LIBRARIES})
+target_compile_definitions(render_volume_tests PRIVATE BEATSIM_WITH_VTK=1)
+vtk_module_autoinit(TARGETS render_volume_tests MODULES ${VTK_LIBRARIES})
