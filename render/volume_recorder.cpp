@@ -27,7 +27,7 @@ VolumeRecorder::VolumeRecorder(const std::filesystem::path& dir, mesh::TetMesh m
   series_ = std::make_unique<PvdSeries>(pvd_);
   series_->flush();  // a valid (empty) series from the start
   spare_.resize(options_.queue);
-  for (auto& b : spare_) b.resize(3 * mesh_.node_count());
+  for (auto& b : spare_) b.setZero(3 * mesh_.node_count());  // touched now: no page faults in offer()
   worker_ = std::thread([this] { work(); });
 }
 

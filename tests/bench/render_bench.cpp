@@ -2,6 +2,8 @@
 // 100 000-tet heart patch in place, off screen, alone and with the real 1 kHz servo loop
 // (haptic::ServoLoop on a scripted device, rendering a synthetic membrane's contact model) in a
 // thread beside it; and the cost of boundary extraction and .vtu output at that size.
+// Volume output (--vtk): one writer step on the default membrane (fem's stress/strain recovery +
+// the .vtu), which bounds the sustainable --vtk-rate, and the model thread's offer() (a copy).
 // Floor: frame <= 33 ms. The mesh is the scene's heart patch from mesh::make_mesh (TetGen) with
 // linear tets and the edge length that gives >= 100 000 tets; every frame moves every surface
 // vertex (a travelling bump computed here: the viewer's cost does not depend on where the
@@ -19,6 +21,10 @@
 #include <thread>
 #include <vector>
 
+#ifndef BEATSIM_WITH_VTK
+#define BEATSIM_WITH_VTK 1  // this benchmark exists with render only; volume_output.hpp asks for it
+#endif
+#include "apps/volume_output.hpp"
 #include "haptic/latest_value.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
@@ -190,6 +196,55 @@ void BM_WriteVtu_HeartPatch100k(benchmark::State& state) {
   std::filesystem::remove(file);
 }
 BENCHMARK(BM_WriteVtu_HeartPatch100k)->Unit(benchmark::kMillisecond);
+
+const mesh::TetMesh& default_membrane() {
+  static const mesh::TetMesh m = mesh::make_mesh(mesh::load_scene("membrane"));
+  return m;
+}
+
+// A dent under the centre (its shape does not change the cost, only that stresses are non-zero).
+Eigen::VectorXd dent(const mesh::TetMesh& m) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(3 * m.node_count());
+  for (int n = 0; n < m.node_count(); ++n)
+    u(3 * n + 2) = -std::exp(-m.nodes.row(n).head<2>().squaredNorm() / 25);
+  return u;
+}
+
+void BM_VolumeStep_DefaultMembrane(benchmark::State& state) {
+  const mesh::TetMesh& m = default_membrane();
+  const mesh::Material material = mesh::load_scene("membrane").material;
+  const Eigen::VectorXd u = dent(m);
+  const auto file = std::filesystem::temp_directory_path() / "beatsim_render_bench_volume.vtu";
+  for (auto _ : state) render::write_vtu(file, m, app::fem_volume_fields(m, material, u));
+  state.counters["nodes"] = m.node_count();
+  state.counters["tets"] = m.tet_count();
+  state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
+  std::filesystem::remove(file);
+}
+BENCHMARK(BM_VolumeStep_DefaultMembrane)->Unit(benchmark::kMillisecond);
+
+void BM_VolumeOffer_DefaultMembrane(benchmark::State& state) {
+  const mesh::TetMesh& m = default_membrane();
+  const Eigen::VectorXd u = dent(m);
+  const auto dir = std::filesystem::temp_directory_path() / "beatsim_render_bench_offer";
+  // The writer waits until the loop is over: only the model thread's side is timed (the copy
+  // into a preallocated spare buffer and the queue push).
+  std::atomic<bool> go{false};
+  render::VolumeRecorder rec(dir, m,
+                             [&go](const mesh::TetMesh& mm, const Eigen::VectorXd&) {
+                               while (!go) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                               render::VolumeFields f;
+                               f.displacement = Eigen::MatrixX3d::Zero(mm.node_count(), 3);
+                               return f;
+                             },
+                             {.rate_hz = 0, .queue = 128});
+  double t = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(rec.offer(t += 1, u));
+  go = true;
+  rec.close();  // after the timed loop
+  std::filesystem::remove_all(dir);
+}
+BENCHMARK(BM_VolumeOffer_DefaultMembrane)->Unit(benchmark::kMicrosecond)->Iterations(100);
 
 }  // namespace
 
