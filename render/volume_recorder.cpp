@@ -6,6 +6,14 @@
 #include <string>
 #include <system_error>
 
+#ifdef __linux__
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
+
 namespace beatsim::render {
 
 VolumeRecorder::VolumeRecorder(const std::filesystem::path& dir, mesh::TetMesh mesh, FieldsFn fields,
@@ -63,7 +71,28 @@ bool VolumeRecorder::offer(double t, const Eigen::VectorXd& u) {
   return true;
 }
 
+namespace {
+// The writer keeps off the servo loop's CPU: haptic::SessionRunner pins the servo thread to the
+// last allowed CPU and the other stages to the rest, so the writer takes the rest too, at nice 10
+// (the FEM refresh it records goes first; when it falls behind, states are dropped, not waited for).
+void leave_the_servo_cpu() {
+#ifdef __linux__
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) >= 2) {
+    int last = -1;
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) last = c;
+    CPU_CLR(last, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+  }
+  setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+#endif
+}
+}  // namespace
+
 void VolumeRecorder::work() {
+  leave_the_servo_cpu();
   for (;;) {
     State s;
     {
