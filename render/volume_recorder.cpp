@@ -110,7 +110,7 @@ void VolumeRecorder::work() {
             s.u.data(), mesh_.node_count(), 3);
       char name[32];
       std::snprintf(name, sizeof name, "volume_%05zu.vtu", written_);
-      write_vtu(dir_ / name, mesh_, f);
+      write_vtu(dir_ / name, mesh_, f, Compression::lz4);  // live: CPU over disk
       std::lock_guard<std::mutex> lock(mutex_);
       series_->add(s.t, name);
       ++written_;

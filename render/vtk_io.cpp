@@ -50,11 +50,14 @@ void attach(vtkDataSet* data, const Field& f, const fs::path& file) {
 }
 
 template <typename Writer>
-void write_xml(Writer* writer, const fs::path& file) {
+void write_xml(Writer* writer, const fs::path& file, Compression compression = Compression::zlib) {
   if (file.has_parent_path()) fs::create_directories(file.parent_path());
   writer->SetFileName(file.c_str());
   writer->SetDataModeToAppended();
-  writer->SetCompressorTypeToZLib();
+  if (compression == Compression::lz4)
+    writer->SetCompressorTypeToLZ4();
+  else
+    writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1) throw std::runtime_error(file.string() + ": VTK could not write the file");
 }
 
@@ -82,7 +85,8 @@ Eigen::VectorXd von_mises(const Eigen::MatrixXd& s) {
   return vm;
 }
 
-void write_vtu(const fs::path& file, const mesh::TetMesh& mesh, const VolumeFields& fields) {
+void write_vtu(const fs::path& file, const mesh::TetMesh& mesh, const VolumeFields& fields,
+               Compression compression) {
   const int cols = static_cast<int>(mesh.tets.cols());
   if (mesh.tet_count() > 0 && cols != 4 && cols != 10)
     throw std::invalid_argument(file.string() + ": tets must have 4 or 10 columns, got " +
@@ -114,7 +118,7 @@ void write_vtu(const fs::path& file, const mesh::TetMesh& mesh, const VolumeFiel
   if (fields.displacement.size() > 0) grid->GetPointData()->SetActiveVectors("displacement");
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
-  write_xml(writer.Get(), file);
+  write_xml(writer.Get(), file, compression);
 }
 
 void write_surface_vtp(const fs::path& file, const Surface& surface, const Eigen::MatrixX3d& positions,

@@ -41,9 +41,14 @@ struct VolumeFields {
 // sqrt(((s1-s2)^2 + (s2-s3)^2 + (s3-s1)^2)/2 + 3 (t12^2 + t23^2 + t13^2)).
 Eigen::VectorXd von_mises(const Eigen::MatrixXd& stress);
 
+// Compression of the binary appended data: zlib (smaller) or LZ4 (about half the CPU, files
+// about 1.4x larger; ParaView and VTK's readers open both).
+enum class Compression { zlib, lz4 };
+
 // .vtu: VTK_TETRA cells for 4-node tets, VTK_QUADRATIC_TETRA for 10-node tets (TetMesh order is
-// VTK's), rest positions, fields as point or cell data. Binary appended, zlib compressed.
-void write_vtu(const std::filesystem::path& file, const mesh::TetMesh& mesh, const VolumeFields& fields = {});
+// VTK's), rest positions, fields as point or cell data. Binary appended, compressed.
+void write_vtu(const std::filesystem::path& file, const mesh::TetMesh& mesh, const VolumeFields& fields = {},
+               Compression compression = Compression::zlib);
 
 // .vtp of a triangle surface at the given positions (#V by 3, or the surface's own when empty)
 // with point/cell fields (rows #V or #F).

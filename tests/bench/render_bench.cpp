@@ -215,13 +215,22 @@ void BM_VolumeStep_DefaultMembrane(benchmark::State& state) {
   const mesh::Material material = mesh::load_scene("membrane").material;
   const Eigen::VectorXd u = dent(m);
   const auto file = std::filesystem::temp_directory_path() / "beatsim_render_bench_volume.vtu";
-  for (auto _ : state) render::write_vtu(file, m, app::fem_volume_fields(m, material, u));
+  const auto compression = state.range(0) ? render::Compression::lz4 : render::Compression::zlib;
+  for (auto _ : state) render::write_vtu(file, m, app::fem_volume_fields(m, material, u), compression);
   state.counters["nodes"] = m.node_count();
   state.counters["tets"] = m.tet_count();
   state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
   std::filesystem::remove(file);
 }
-BENCHMARK(BM_VolumeStep_DefaultMembrane)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_VolumeStep_DefaultMembrane)->Arg(0)->Arg(1)->ArgName("lz4")->Unit(benchmark::kMillisecond);
+
+void BM_VolumeFields_DefaultMembrane(benchmark::State& state) {  // the stress/strain recovery alone
+  const mesh::TetMesh& m = default_membrane();
+  const mesh::Material material = mesh::load_scene("membrane").material;
+  const Eigen::VectorXd u = dent(m);
+  for (auto _ : state) benchmark::DoNotOptimize(app::fem_volume_fields(m, material, u));
+}
+BENCHMARK(BM_VolumeFields_DefaultMembrane)->Unit(benchmark::kMillisecond);
 
 void BM_VolumeOffer_DefaultMembrane(benchmark::State& state) {
   const mesh::TetMesh& m = default_membrane();
