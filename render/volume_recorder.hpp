@@ -6,7 +6,8 @@
 // Memory: a state is 3N doubles (18 519-node membrane: 444 kB). Writing as we go keeps at most
 // `queue` states in flight (default 8: 3.6 MB) instead of 600 for a 60 s session at 10 Hz
 // (267 MB); a state offered while the queue is full is dropped and counted, never waited for, so
-// the model thread (and the servo loop behind it) is never blocked by the disk.
+// the model thread (and the servo loop behind it) is never blocked by the disk. Disk: LZ4 .vtu,
+// about 2.5 MB per membrane step (1.5 GB for that session); the writer runs off the servo CPU.
 #pragma once
 
 #include <Eigen/Core>
