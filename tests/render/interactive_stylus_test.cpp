@@ -58,7 +58,11 @@ TEST(InteractiveStylus, ReaderSeesConsistentPositions) {
       ++reads;
     }
   });
+  // Writes start once the reader runs (under load it may start after 200 000 moves are done).
+  while (reads.load() == 0) std::this_thread::yield();
+  const long before = reads.load();
   for (int i = 0; i < 200000; ++i) s.move_by({1, 1, 1});
+  while (reads.load() < before + 1000) std::this_thread::yield();  // some reads overlap the writes' end
   stop = true;
   reader.join();
   EXPECT_EQ(bad.load(), 0);
