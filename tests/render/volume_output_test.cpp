@@ -14,7 +14,9 @@
 #include "apps/fem_stage.hpp"
 #include "apps/volume_output.hpp"
 #include "fem/stress.hpp"
+#include "haptic/frame_source.hpp"
 #include "haptic/surface.hpp"
+#include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "render/vtk_io.hpp"
 #include "tests/support/run_command.hpp"
@@ -116,6 +118,50 @@ TEST(VolumeOutput, RecordsTheFemStateOfEachKeptRefresh) {
     EXPECT_NEAR(s->GetComponent(t, 3), E / (1 + nu) * e->GetComponent(t, 3),
                 1e-9 * (1 + std::abs(s->GetComponent(t, 3))));  // tensor shear: sigma = 2 G eps
   }
+}
+
+// The vision-driven stage (tracked dots as Dirichlet conditions, clamp held): a step is written
+// per good tracked frame at the frame's session time, and it is the solver's state.
+TEST(VolumeOutput, RecordsTheVisionDrivenState) {
+  const fs::path dir = test::scratch_dir("volume_vision");
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  const mesh::TetMesh tets = mesh::make_mesh(scene);
+  const std::vector<int> dots = tets.set("dots");
+  FemVisionStage stage(tets, scene.material, tets.set("clamp"), dots, 6, "test");
+  auto rec = attach_volume_recorder(stage, dir, 0);  // every good frame
+  haptic::TrackedFrame frame;
+  frame.valid = true;
+  frame.point_valid.assign(dots.size(), 1);
+  haptic::ContactFeedback fb;
+  haptic::ContactModel out;
+  const double a = scene.membrane.radius;
+  for (int k = 0; k < 3; ++k) {  // rest, then the dots lifted by 0.2 and 0.4 mm (1 - r^2/a^2)^2
+    frame.time = 0.04 * (k + 1);
+    frame.sequence = static_cast<std::uint64_t>(k + 1);
+    frame.points.clear();
+    for (int n : dots) {
+      const double r2 = tets.nodes.row(n).head<2>().squaredNorm() / (a * a);
+      frame.points.emplace_back(tets.nodes.row(n).transpose() +
+                                Eigen::Vector3d(0, 0, 0.2 * k * (1 - r2) * (1 - r2)));
+    }
+    ASSERT_TRUE(stage.update(frame, fb, frame.sequence, out));
+  }
+  rec->close();
+  const auto steps = render::read_pvd(dir / "volume.pvd");
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_DOUBLE_EQ(steps[0].first, 0.04);
+  EXPECT_DOUBLE_EQ(steps[2].first, 0.12);
+  Grid g(steps.back().second);
+  vtkDataArray* u = g.points("displacement");
+  ASSERT_NE(u, nullptr);
+  const Eigen::VectorXd& want = stage.solver().state().u;
+  ASSERT_EQ(u->GetNumberOfTuples(), tets.node_count());
+  for (int n = 0; n < tets.node_count(); ++n)
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(u->GetComponent(n, c), want(3 * n + c)) << "node " << n;
+  for (int n : tets.set("clamp")) EXPECT_EQ(u->GetTuple3(n)[2], 0.0) << "clamp node " << n;
+  const int centre = dots.front();
+  const double r2 = tets.nodes.row(centre).head<2>().squaredNorm() / (a * a);
+  EXPECT_NEAR(u->GetTuple3(centre)[2], 0.4 * (1 - r2) * (1 - r2), 1e-9);  // the measured lift
 }
 
 TEST(VolumeOutput, RefusesAStageWithoutAVolumeMesh) {
