@@ -1,6 +1,7 @@
 # Render tests read files back with VTK's own readers, so they link VTK directly (tests only).
 beatsim_test(NAME render_unit_tests LABEL unit
   SOURCES boundary_surface_test.cpp vtk_io_test.cpp interactive_stylus_test.cpp session_test.cpp
+          volume_recorder_test.cpp
   DEPS beatsim::render ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS render_unit_tests MODULES ${VTK_LIBRARIES})
 # Anything that opens a render window (off screen, under xvfb-run).
@@ -12,3 +13,9 @@ vtk_module_autoinit(TARGETS render_integration_tests MODULES ${VTK_LIBRARIES})
 beatsim_test(NAME render_view_frame_tests LABEL integration
   SOURCES view_frame_test.cpp
   DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh)
+# The FEM volume output (--vtk, apps/volume_output.hpp) on a real FEM stage and end to end.
+beatsim_test(NAME render_volume_tests LABEL integration
+  SOURCES volume_output_test.cpp
+  DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh ${VTK_LIBRARIES})
+target_compile_definitions(render_volume_tests PRIVATE BEATSIM_WITH_VTK=1)
+vtk_module_autoinit(TARGETS render_volume_tests MODULES ${VTK_LIBRARIES})
