@@ -5,6 +5,45 @@
 #include <cmath>
 
 namespace beatsim::haptic {
+namespace {
+
+bool fill_paper_nodes(ContactModel& m) {
+  const std::size_t n = m.paper_vertex.size();
+  const int nv = m.surface.vertex_count();
+  m.paper_nodes.resize(n);
+  m.paper_normals.assign(n, Eigen::Vector3d::Zero());
+  m.paper_face.assign(n, -1);
+  m.paper_corner.assign(n, 0);
+  std::vector<int> slot(static_cast<std::size_t>(nv), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int v = m.paper_vertex[i];
+    if (v < 0 || v >= nv) return false;
+    m.paper_nodes[i] = m.surface.positions[static_cast<std::size_t>(v)];
+    slot[static_cast<std::size_t>(v)] = static_cast<int>(i);
+  }
+  for (int f = 0; f < m.surface.triangle_count(); ++f) {
+    const Eigen::Vector3i& t = m.surface.triangles[static_cast<std::size_t>(f)];
+    const Eigen::Vector3d area2 = (m.surface.positions[static_cast<std::size_t>(t[1])] -
+                                   m.surface.positions[static_cast<std::size_t>(t[0])])
+                                      .cross(m.surface.positions[static_cast<std::size_t>(t[2])] -
+                                             m.surface.positions[static_cast<std::size_t>(t[0])]);
+    for (int a = 0; a < 3; ++a) {
+      const int i = slot[static_cast<std::size_t>(t[a])];
+      if (i < 0) continue;
+      m.paper_normals[static_cast<std::size_t>(i)] += area2;
+      m.paper_face[static_cast<std::size_t>(i)] = f;
+      m.paper_corner[static_cast<std::size_t>(i)] = a;
+    }
+  }
+  for (auto& normal : m.paper_normals) {
+    const double len = normal.norm();
+    if (!(len > 0)) return false;  // a node on no face
+    normal /= len;
+  }
+  return true;
+}
+
+}  // namespace
 
 bool prepare_contact_model(ContactModel& m) {
   m.valid = false;
@@ -22,6 +61,14 @@ bool prepare_contact_model(ContactModel& m) {
   for (const auto& p : m.surface.positions)
     if (!p.allFinite()) return false;
   if (!std::isfinite(m.time)) return false;
+  if (!fill_paper_nodes(m)) return false;
+  if (m.roark_valid) {
+    if (!std::isfinite(m.roark_compliance) || m.roark_compliance < 0) return false;
+    if (!m.paper_roark_compliance.empty() && m.paper_roark_compliance.size() != m.paper_vertex.size())
+      return false;
+    for (double c : m.paper_roark_compliance)
+      if (!std::isfinite(c) || c < 0) return false;
+  }
   m.compliance.setZero();
   if (n == 0) {
     m.valid = true;

@@ -23,10 +23,28 @@ struct ContactModel {
   std::vector<int> local_slot;  // per surface vertex: its index in local.nodes, or -1
   double time = 0;              // s, session clock, time stamp of the tracked frame behind the solve
   bool valid = false;
+
+  // What the paper's collision test (CollisionMode::paper) needs, section 4.2. The model stage sets
+  // paper_vertex (the surface vertices of the 31 dots and 16 rim nodes; of the tracked points on
+  // the heart patch); prepare_contact_model fills the rest from the surface at this solve.
+  std::vector<int> paper_vertex;
+  std::vector<Eigen::Vector3d> paper_nodes;    // their positions, mm
+  std::vector<Eigen::Vector3d> paper_normals;  // outward vertex normals (area-weighted face normals)
+  std::vector<int> paper_face, paper_corner;   // a face holding each node and its corner there
+
+  // The Roark oracle (ForceSource::roark, paper eq. 4.1), linear in the deflection for a fixed load
+  // point: its compliance y/W (mm/N) at the contact point of this refresh, and at each paper node.
+  // Stored as compliance, not stiffness, because it is 0 (rigid) at the rim. Set by the model
+  // stage; roark_valid false: the stage has no plate (the loop then refuses ForceSource::roark).
+  bool roark_valid = false;
+  double roark_compliance = 0;                 // mm/N at the contact point
+  std::vector<double> paper_roark_compliance;  // mm/N per paper node (or empty)
 };
 
-// Checks the local model (finite, symmetric, positive definite on its block, nodes on the surface),
-// fills compliance and local_slot and sets valid. Returns valid. Producer side (may allocate).
+// Checks the local model (finite, symmetric, positive definite on its block, nodes on the surface)
+// and the paper and Roark fields (vertices in range, compliances finite and >= 0), fills
+// compliance, local_slot and the paper nodes' positions, normals and faces, and sets valid. Returns valid.
+// Producer side (may allocate).
 bool prepare_contact_model(ContactModel& model);
 
 // The contact law at one point of the surface, barycentric weights w in face f, from the nodal

@@ -65,6 +65,9 @@ struct SessionSummary {
   double probe_stalled_fraction = -1;  // of the session the spinner was off its CPU (the base rate)
   std::int64_t late_in_cpu_stall = -1, missed_in_cpu_stall = -1;
   std::string missed_reason;  // filled from the figures above
+  // The run-time switches: the modes at start and at the end, and how many switches the loop made.
+  std::string collision_start, force_start, collision_end, force_end;
+  std::uint64_t mode_switches = 0;
 };
 
 // Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to

@@ -89,18 +89,20 @@ bool cpu_jiffies(double& steal, double& total) {
 void write_csv_header(std::ostream& out) {
   out << "time_s,stylus_x_mm,stylus_y_mm,stylus_z_mm,proxy_x_mm,proxy_y_mm,proxy_z_mm,contact,depth_mm,"
          "force_x_N,force_y_N,force_z_N,requested_x_N,requested_y_N,requested_z_N,model_age_s,"
-         "model_sequence,watchdog,lateness_us,compute_us\n";
+         "model_sequence,watchdog,lateness_us,compute_us,collision,force_source\n";
 }
 
 void write_csv_row(std::ostream& out, const HapticSample& s) {
   char line[512];
-  const int n = std::snprintf(
-      line, sizeof line,
-      "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%llu,%d,%.1f,%.2f\n",
-      s.time, s.stylus.x(), s.stylus.y(), s.stylus.z(), s.proxy.x(), s.proxy.y(), s.proxy.z(),
-      s.contact ? 1 : 0, s.depth, s.force.x(), s.force.y(), s.force.z(), s.requested.x(), s.requested.y(),
-      s.requested.z(), std::isfinite(s.model_age) ? s.model_age : -1.0,
-      static_cast<unsigned long long>(s.model_sequence), s.watchdog ? 1 : 0, s.lateness_us, s.compute_us);
+  const int n =
+      std::snprintf(line, sizeof line,
+                    "%.6f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%d,%.4f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%llu,%d,%."
+                    "1f,%.2f,%s,%s\n",
+                    s.time, s.stylus.x(), s.stylus.y(), s.stylus.z(), s.proxy.x(), s.proxy.y(), s.proxy.z(),
+                    s.contact ? 1 : 0, s.depth, s.force.x(), s.force.y(), s.force.z(), s.requested.x(),
+                    s.requested.y(), s.requested.z(), std::isfinite(s.model_age) ? s.model_age : -1.0,
+                    static_cast<unsigned long long>(s.model_sequence), s.watchdog ? 1 : 0, s.lateness_us,
+                    s.compute_us, to_string(s.collision), to_string(s.force_source));
   out.write(line, n);
 }
 
@@ -150,6 +152,10 @@ struct SessionRunner::Impl {
   std::atomic<std::uint64_t> frame_count{0}, frames_invalid{0}, frames_skipped{0}, solves{0};
   double track_sum = 0, track_max = 0, solve_sum = 0, solve_max = 0;  // owned by their thread
   std::uint64_t contact_ticks = 0;
+  std::uint64_t mode_switches = 0;  // logger thread
+  bool have_mode = false;
+  CollisionMode last_collision = CollisionMode::robust;
+  ForceSource last_force = ForceSource::fem;
   std::atomic<int> fifo_threads{0};
   bool memory_locked = false;
   double steal0 = 0, total0 = 0;
@@ -235,6 +241,11 @@ void SessionRunner::start() {
   if (!frame0.valid) throw std::runtime_error("session: the first tracked frame is flagged invalid");
   if (!s.model.update(frame0, ContactFeedback{}, 1, s.first) || !s.gate.admit(true, s.first))
     throw std::runtime_error("session: the first model is not valid");
+  if (cfg.pipeline.collision == CollisionMode::paper && s.first.paper_nodes.size() < 3)
+    throw std::invalid_argument("--collision paper: the model stage '" + s.model.name() +
+                                "' names fewer than 3 nodes for the paper's test");
+  if (cfg.pipeline.force_source == ForceSource::roark && !s.first.roark_valid)
+    throw std::invalid_argument("--force roark: the model stage '" + s.model.name() + "' has no Roark plate");
   s.models = std::make_unique<LatestValue<ContactModel>>(s.first);
   s.models->publish(s.first);
   s.frames = std::make_unique<LatestValue<TrackedFrame>>(frame0);
@@ -405,6 +416,15 @@ void SessionRunner::start() {
       if (!last) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       s.loop->log().drain([&](const HapticSample& x) {
         s.contact_ticks += x.contact ? 1 : 0;
+        if (!s.have_mode) {
+          s.summary.collision_start = to_string(x.collision);
+          s.summary.force_start = to_string(x.force_source);
+          s.have_mode = true;
+        } else if (x.collision != s.last_collision || x.force_source != s.last_force) {
+          ++s.mode_switches;
+        }
+        s.last_collision = x.collision;
+        s.last_force = x.force_source;
         if (s.log) write_csv_row(s.log, x);
         const double started = x.time + x.lateness_us * 1e-6;
         if (std::abs(x.lateness_us) > 200) {
@@ -448,6 +468,28 @@ void SessionRunner::start() {
   started_ = true;
 }
 
+bool SessionRunner::set_collision(CollisionMode mode) {
+  Impl& s = *impl_;
+  if (!started_) {
+    s.cfg.pipeline.collision = mode;
+    return true;
+  }
+  if (mode == CollisionMode::paper && s.first.paper_nodes.size() < 3) return false;
+  s.pipeline->set_collision(mode);
+  return true;
+}
+
+bool SessionRunner::set_force_source(ForceSource source) {
+  Impl& s = *impl_;
+  if (!started_) {
+    s.cfg.pipeline.force_source = source;
+    return true;
+  }
+  if (source == ForceSource::roark && !s.first.roark_valid) return false;
+  s.pipeline->set_force_source(source);
+  return true;
+}
+
 bool SessionRunner::snapshot(SessionSnapshot& out) {
   if (!started_) return false;
   Impl& s = *impl_;
@@ -472,6 +514,8 @@ bool SessionRunner::snapshot(SessionSnapshot& out) {
   out.depth = x.depth;
   out.model_age = x.model_age;
   out.watchdog = x.watchdog;
+  out.collision = x.collision;
+  out.force_source = x.force_source;
   out.vision_fps = st.vision_fps;
   out.fem_hz = st.fem_hz;
   out.haptic_hz = st.haptic_hz;
@@ -513,6 +557,13 @@ SessionSummary SessionRunner::wait() {
     r.solve_ms_mean = r.solves ? s.solve_sum / static_cast<double>(r.solves) : 0;
     r.solve_ms_max = s.solve_max;
     r.contact_ticks = s.contact_ticks;
+    r.mode_switches = s.mode_switches;
+    r.collision_end = to_string(s.last_collision);
+    r.force_end = to_string(s.last_force);
+    if (!s.have_mode) {
+      r.collision_start = r.collision_end = to_string(s.cfg.pipeline.collision);
+      r.force_start = r.force_end = to_string(s.cfg.pipeline.force_source);
+    }
     r.worker_fifo = s.fifo_threads.load() == 2;
     r.memory_locked = s.memory_locked;
     r.servo_cpu = s.servo_cpu;

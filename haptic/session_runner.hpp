@@ -46,6 +46,9 @@ struct SessionSnapshot {
   double depth = 0;       // mm
   double model_age = 0;   // s, age of the model in force at that tick
   bool watchdog = false;  // the watchdog holds the force at (or ramps it to) zero
+  // What the loop ran at that tick (it follows set_collision / set_force_source within a tick).
+  CollisionMode collision = CollisionMode::robust;
+  ForceSource force_source = ForceSource::fem;
   // Measured rates over the last ~0.5 s.
   double vision_fps = 0, fem_hz = 0, haptic_hz = 0;
   double refresh_ms_last = 0;  // duration of the newest model refresh
@@ -75,6 +78,12 @@ class SessionRunner {
   // Blocks until the servo loop ends, joins every thread, closes the device; returns the summary.
   // Throws what a worker thread threw (e.g. the frame source failed). Idempotent.
   SessionSummary wait();
+  // Run-time switches of the servo loop (wait-free; the loop takes them at its next tick, the
+  // force cross-fades over PipelineConfig::switch_ramp_time). Before start() they set the initial
+  // mode. Return false (and change nothing) when the model stage cannot serve the mode: fewer than
+  // 3 paper nodes, or no Roark plate.
+  bool set_collision(CollisionMode mode);
+  bool set_force_source(ForceSource source);
   // Non-blocking: copies the newest published state into out; false before start(). Call it from
   // one viewer thread only (it is the consumer side of two latest-value slots).
   bool snapshot(SessionSnapshot& out);
