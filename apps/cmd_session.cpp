@@ -23,6 +23,8 @@ struct SessionArgs {
   std::string dropout;
   bool no_realtime = false;
   std::string model = "fem";
+  std::string collision = "robust";
+  std::string force = "fem";
   int contact_nodes = 6;
   // 0.7 ms of each 1 ms period: this kernel is PREEMPT_NONE, so another process inside a system
   // call on the servo CPU delays a sleeping SCHED_FIFO thread's wake-up by up to ms; spinning keeps
@@ -43,6 +45,10 @@ void run(const SessionArgs& args) {
   if (scene.kind == mesh::SceneKind::heart_patch && args.vision != "twin")  // before the device is built
     throw std::invalid_argument("--vision '" + args.vision +
                                 "': the heart patch runs on the twin's beating heart (--vision twin) only");
+  const haptic::CollisionMode collision = haptic::parse_collision(args.collision);  // before any meshing
+  const haptic::ForceSource force = haptic::parse_force_source(args.force);
+  if (force == haptic::ForceSource::roark && args.vision == "scripted" && args.model == "synthetic")
+    throw std::invalid_argument("--force roark: the synthetic model has no Roark plate (use --model fem)");
   const double period = 1 / scene.rates.haptic;
   std::unique_ptr<haptic::Device> device;
   if (args.device == "phantom-sim") {
@@ -88,6 +94,8 @@ void run(const SessionArgs& args) {
   cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
   cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
+  cfg.pipeline.collision = collision;
+  cfg.pipeline.force_source = force;
   cfg.log = args.log;
   if (!args.dropout.empty()) {
     const auto colon = args.dropout.find(':');
@@ -100,7 +108,10 @@ void run(const SessionArgs& args) {
   }
   std::cerr << "session: " << device->name() << ", model: " << model.name() << "; vision: "
             << (frames ? frames->name() : "scripted motion (no tracking): the clamp moves by a scripted beat")
-            << ", " << cfg.camera_rate << " Hz\n";
+            << ", " << cfg.camera_rate << " Hz; collision " << args.collision << ", force "
+            << (cfg.pipeline.force_source == haptic::ForceSource::roark ? roark_plate_of(scene).label
+                                                                        : std::string("fem (local model)"))
+            << "\n";
   const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr, frames.get());
   if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
   const auto& t = s.timing;
@@ -131,7 +142,12 @@ const Command command(60, [](CLI::App& root) {
       "contact nodes), haptics at the scene's haptic rate with SCHED_FIFO when permitted. Writes a\n"
       "per-tick CSV (time, stylus, proxy, contact, force N, model age s, timing) and a JSON summary\n"
       "(ticks_total, ticks_late: > 0.2 ms off deadline, ticks_missed: period > 2 ms, compute_us_p50,\n"
-      "compute_us_p999, force_max_N).\n"
+      "compute_us_p999, force_max_N, collision, force_source).\n"
+      "--collision robust (default: god-object proxy on the surface) or paper (section 4.2: the 3 of the\n"
+      "47 nodes nearest the stylus, angle sum 2 pi +- 0.05 rad, force interpolated from the nodes);\n"
+      "--force fem (default: the local FEM model) or roark (paper eq. 4.1 at the contact point, N/mm;\n"
+      "the heart patch uses a clamped disc of its half-width as a stand-in). The log's collision and\n"
+      "force_source columns say what each tick ran.\n"
       "Vision (--vision): twin (default): the digital twin pre-renders one beat of the membrane bulging\n"
       "(--twin-frames at the camera rate, ~0.1 s per pair, progress on stderr), then the real dot tracker +\n"
       "triangulation runs on it at the camera rate; recorded: the same tracker on --left/--right or\n"
@@ -184,6 +200,8 @@ const Command command(60, [](CLI::App& root) {
                   "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
                   "one CPU; 50 frees it at the price of late ticks under load), us")
       ->capture_default_str();
+  cmd->add_option("--collision", args->collision, "Collision test: robust or paper")->capture_default_str();
+  cmd->add_option("--force", args->force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
       ->capture_default_str();
   cmd->callback([args] { run(*args); });

@@ -200,17 +200,15 @@ void run(const ViewArgs& a) {
   const fs::path summary_file = a.summary;
 
   // One frame: snapshot -> viewer; returns the tool drawn (its force is what is recorded).
-  auto draw = [&](bool paper, bool roark, const std::string& extra) {
+  // The tool and the HUD show what the loop did (the keys switch the loop itself).
+  auto draw = [&](const std::string& extra) {
     runner.snapshot(snap);
-    const render::ToolState tool = frame.update(snap, paper, roark);
+    const render::ToolState tool = frame.update(snap, false, false);
     viewer.set_surface(frame.positions, frame.magnitude);
     viewer.set_dots(frame.dots, frame.valid);
     viewer.set_tool(tool);
-    std::string status =
-        "t " + std::to_string(snap.time).substr(0, 5) + " s | " +
-        (paper ? "paper collision (viewer's 3-node test; loop: robust)" : "robust collision") + " | " +
-        (roark ? "ROARK ORACLE eq. 4.1 (shown; device gets FEM)" : "FEM force") +
-        (snap.watchdog ? " | WATCHDOG" : "") + extra;
+    std::string status = "t " + std::to_string(snap.time).substr(0, 5) + " s | " +
+                         loop_mode_text(snap, scene) + (snap.watchdog ? " | WATCHDOG" : "") + extra;
     viewer.set_hud({snap.vision_fps, snap.fem_hz, snap.haptic_hz, status});
     return tool;
   };
@@ -228,7 +226,7 @@ void run(const ViewArgs& a) {
     while (runner.running()) {
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_seconds();
-      const render::ToolState tool = draw(false, false, " | " + device_name);
+      const render::ToolState tool = draw(" | " + device_name);
       viewer.render();
       timer.add(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                 thread_cpu_seconds() - c0);
@@ -262,10 +260,22 @@ void run(const ViewArgs& a) {
     render::InteractiveStylus stylus({0, 0, top_z + 10}, 0.5, {beat_radius + 10, beat_radius + 10, 40});
     std::optional<render::SessionRecorder> rec;
     int recorded = 0;
+    render::StylusToggles applied;  // the modes handed to the loop (c and f switch them)
     auto tick = [&]() {
       if (!runner.running()) return false;
       if (input) input->set_pose(stylus.position(), stylus.buttons());  // else a device drives it
       const render::StylusToggles tg = stylus.toggles();
+      if (tg.robust_collision != applied.robust_collision) {
+        const auto mode = tg.robust_collision ? haptic::CollisionMode::robust : haptic::CollisionMode::paper;
+        if (!runner.set_collision(mode))
+          std::cerr << "view: the model has no nodes for the paper's collision test\n";
+        applied.robust_collision = tg.robust_collision;
+      }
+      if (tg.fem_force != applied.fem_force) {
+        const auto source = tg.fem_force ? haptic::ForceSource::fem : haptic::ForceSource::roark;
+        if (!runner.set_force_source(source)) std::cerr << "view: the model has no Roark plate\n";
+        applied.fem_force = tg.fem_force;
+      }
       if (tg.paused) return true;  // the view (and the recording) hold; the session runs on
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_seconds();
@@ -279,7 +289,7 @@ void run(const ViewArgs& a) {
         rec.reset();
         recorded = 0;
       }
-      const render::ToolState tool = draw(!tg.robust_collision, !tg.fem_force, rec ? " | REC" : "");
+      const render::ToolState tool = draw(rec ? " | REC" : "");
       if (rec && snap.time > 0) {
         try {
           rec->add_sample({snap.time, tool.stylus, tool.proxy, tool.force_N, tool.contact});
@@ -347,9 +357,10 @@ const Command command(60, [](CLI::App& root) {
       "(white; red = lost), the stylus, its proxy and the force (N) as an arrow; the heads-up line\n"
       "shows the measured vision fps, FEM Hz, haptic Hz and the force; a warning above --safe-limit.\n"
       "On screen the stylus is yours (--device interactive): arrows, a/z and Ctrl+drag move it;\n"
-      "space pauses the view, r resets the stylus, c shows the paper's 3-node collision test instead\n"
-      "of the loop's robust proxy, f shows the Roark oracle (eq. 4.1 from the proxy depth) instead of\n"
-      "the FEM force (both display only: the loop keeps rendering the FEM), v records a session (see\n"
+      "space pauses the view, r resets the stylus, c switches the haptic loop between the robust proxy\n"
+      "and the paper's collision test (3 nearest of the 47 nodes), f between the FEM force and the\n"
+      "Roark oracle (eq. 4.1 at the contact point; the heart patch: a clamped-disc stand-in); the\n"
+      "force cross-fades over 50 ms and the HUD names what you feel; v records a session (see\n"
       "beatsim replay/report), q quits. Off screen (under xvfb-run) a device drives it for --duration\n"
       "s: phantom-sim (a simulated PHANToM pressing every 4 s) or scripted:FILE (CSV t_s,x_mm,y_mm,z_mm);\n"
       "--screenshot, PNG --frames, --record (the loop's 1 kHz log, surface and dot series), --summary\n"

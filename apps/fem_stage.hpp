@@ -7,12 +7,15 @@
 // - FemVisionStage (vision): fem::VisionDrivenSolver with the tracked nodes as Dirichlet conditions
 //   (their measured displacements, superposition) and the base/clamp held; flagged frames keep the
 //   last good model.
-// Then the Norton-equivalent LocalModel of the contact nodes. Its stiffness K*_cc depends only on
-// the contact set (linear model, fixed constraints), so fem::ContactCondenser caches it per set and
-// a refresh only fills u_c0 and f_c0. Header-only so that tests can drive the very same stages.
+// Then the Norton-equivalent LocalModel of the contact nodes, the paper's 47 nodes for its collision
+// test, and (when set_roark gave a plate) the Roark oracle's compliance for ForceSource::roark. Its stiffness
+// K*_cc depends only on the contact set (linear model, fixed constraints), so fem::ContactCondenser caches it
+// per set and a refresh only fills u_c0 and f_c0. Header-only so that tests can drive the very same stages.
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,6 +24,7 @@
 #include "fem/constraints.hpp"
 #include "fem/contact_condenser.hpp"
 #include "fem/model.hpp"
+#include "fem/roark.hpp"
 #include "fem/vision_driven.hpp"
 #include "haptic/model_stage.hpp"
 #include "haptic/synthetic_membrane.hpp"
@@ -66,6 +70,58 @@ inline haptic::Surface top_surface(const mesh::TetMesh& m, const std::string& se
   return haptic::make_surface(P, F, ids);
 }
 
+// The plate the Roark oracle (paper eq. 4.1) sees, centred on the scene's origin: the membrane, or
+// for the heart patch a clamped disc of its half-width and thickness, a stand-in (the patch is no
+// plate: Roark there is a reference scale, not a model of it).
+struct RoarkPlate {
+  fem::Plate plate;
+  std::string label;  // what the user feels, for the HUD and the summary
+};
+inline RoarkPlate roark_plate_of(const mesh::Scene& s) {
+  if (s.kind == mesh::SceneKind::membrane)
+    return {{s.material.E, s.material.nu, s.membrane.radius, s.membrane.thickness},
+            "Roark eq. 4.1, membrane plate"};
+  return {{s.material.E, s.material.nu, std::min(s.heart.length, s.heart.width) / 2, s.heart.thickness},
+          "Roark eq. 4.1, clamped-disc stand-in for the heart patch"};
+}
+
+// Eq. 4.1 is linear in W for a fixed load point: y/W (mm/N) at the in-plane radius of point, held
+// inside 0.95 a (at and beyond the rim the plate is rigid, y/W -> 0).
+inline double roark_compliance_at(const fem::Plate& plate, const Eigen::Vector3d& point) {
+  const double p = std::min(point.head<2>().norm(), 0.95 * plate.radius);
+  return fem::roark_deflection_at_load(1.0, p, plate);
+}
+
+// The paper's collision nodes on the haptic surface: the dots and rim nodes of the membrane (31 +
+// 16), the tracked points of the heart patch.
+inline std::vector<int> paper_vertices(const mesh::TetMesh& m, const haptic::Surface& surface) {
+  std::vector<int> vertex_of(static_cast<std::size_t>(m.node_count()), -1);
+  for (int v = 0; v < surface.vertex_count(); ++v)
+    vertex_of[static_cast<std::size_t>(surface.node_ids[static_cast<std::size_t>(v)])] = v;
+  std::vector<int> out;
+  const std::vector<std::string> sets = m.node_sets.count("dots") ? std::vector<std::string>{"dots", "rim"}
+                                                                  : std::vector<std::string>{"tracked"};
+  for (const std::string& set : sets)
+    if (m.node_sets.count(set))
+      for (int node : m.node_sets.at(set))
+        if (vertex_of[static_cast<std::size_t>(node)] >= 0)
+          out.push_back(vertex_of[static_cast<std::size_t>(node)]);
+  return out;
+}
+
+// The paper's nodes and the Roark compliances of one refresh (point: the contact point).
+inline void fill_paper_and_roark(const std::vector<int>& paper_vertex, const std::optional<RoarkPlate>& roark,
+                                 const Eigen::Vector3d& point, haptic::ContactModel& out) {
+  out.paper_vertex = paper_vertex;
+  out.roark_valid = roark.has_value();
+  if (!roark) return;
+  out.roark_compliance = roark_compliance_at(roark->plate, point);
+  out.paper_roark_compliance.resize(paper_vertex.size());
+  for (std::size_t i = 0; i < paper_vertex.size(); ++i)
+    out.paper_roark_compliance[i] =
+        roark_compliance_at(roark->plate, out.surface.positions[static_cast<std::size_t>(paper_vertex[i])]);
+}
+
 // The contact nodes: the free corners of the contact face, then the free surface vertices nearest
 // the point (positions: the deformed surface).
 inline std::vector<int> choose_contact_nodes(const fem::FemModel& model, const haptic::Surface& surface,
@@ -108,6 +164,7 @@ class FemMembraneStage final : public haptic::ModelStage {
     if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
       throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
     surface_ = top_surface(model_.mesh());
+    paper_vertex_ = paper_vertices(model_.mesh(), surface_);
     const auto& con = model_.constrained_nodes();
     u_con_.resize(3 * static_cast<Eigen::Index>(con.size()));
     loads_ = Eigen::VectorXd::Zero(model_.dof_count());
@@ -145,7 +202,10 @@ class FemMembraneStage final : public haptic::ModelStage {
     out.local = condenser_.local_model(state_, contact_, loads_, t);
     out.local.sequence = sequence;
     out.time = t;
+    fill_paper_and_roark(paper_vertex_, roark_, point, out);
   }
+  // ForceSource::roark becomes available with this plate.
+  void set_roark(RoarkPlate plate) { roark_ = std::move(plate); }
 
   std::string name() const override {
     return "fem (FemModel, " + std::to_string(model_.mesh().node_count()) + " nodes, order " +
@@ -175,6 +235,8 @@ class FemMembraneStage final : public haptic::ModelStage {
   std::vector<Eigen::Vector3d> positions_;
   std::vector<int> contact_;
   fem::ContactCondenser condenser_;
+  std::vector<int> paper_vertex_;
+  std::optional<RoarkPlate> roark_;
 };
 
 // The vision-driven stage: each tracked frame's measured displacements (point - its position in
@@ -195,6 +257,7 @@ class FemVisionStage final : public haptic::ModelStage {
     if (contact_nodes < 1 || contact_nodes > fem::LocalModel::kMaxNodes)
       throw std::invalid_argument("session: contact nodes must lie in [1, 12]");
     surface_ = top_surface(driven_.model().mesh(), surface_set);
+    paper_vertex_ = paper_vertices(driven_.model().mesh(), surface_);
     d_.resize(static_cast<Eigen::Index>(tracked_.size()), 3);
   }
 
@@ -245,8 +308,11 @@ class FemVisionStage final : public haptic::ModelStage {
     out.local = condenser_.local_model(st, contact_, Eigen::VectorXd(), frame.time);
     out.local.sequence = sequence;
     out.time = frame.time;
+    fill_paper_and_roark(paper_vertex_, roark_, point, out);
     return true;
   }
+  // ForceSource::roark becomes available with this plate.
+  void set_roark(RoarkPlate plate) { roark_ = std::move(plate); }
 
   std::string name() const override {
     const mesh::TetMesh& m = driven_.model().mesh();
@@ -279,6 +345,8 @@ class FemVisionStage final : public haptic::ModelStage {
   std::vector<int> contact_;
   fem::ContactCondenser condenser_;
   std::uint64_t flagged_ = 0;
+  std::vector<int> paper_vertex_;
+  std::optional<RoarkPlate> roark_;
 };
 
 }  // namespace beatsim::app

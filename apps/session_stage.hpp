@@ -70,9 +70,11 @@ inline SessionStages make_session_stages(const mesh::Scene& scene, const Session
     say(std::string("session: precomputing the vision-driven FEM (superposition over ") +
         std::to_string(tracked.size()) + " tracked nodes)...");
     frames = std::make_unique<SsdTrackedFrames>(rig, std::move(seeds), std::move(loop));
-    stage = std::make_unique<FemVisionStage>(
+    auto fem = std::make_unique<FemVisionStage>(
         tets, scene.material, tets.set("base"), tracked, args.contact_nodes,
         "heart patch, base held, " + std::to_string(tracked.size()) + " tracked surface points");
+    fem->set_roark(roark_plate_of(scene));
+    stage = std::move(fem);
   } else if (args.vision == "twin" || args.vision == "recorded") {
     if (args.model != "fem")
       throw std::invalid_argument("--model '" + args.model +
@@ -91,15 +93,19 @@ inline SessionStages make_session_stages(const mesh::Scene& scene, const Session
     if (dots.size() != scene.membrane.dots.size())
       throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
     frames = std::make_unique<DotTrackedFrames>(rig, scene.membrane.dots, std::move(loop));
-    stage =
+    auto fem =
         std::make_unique<FemVisionStage>(tets, scene.material, tets.set("clamp"), dots, args.contact_nodes,
                                          "membrane, clamp held, " + std::to_string(dots.size()) + " dots");
+    fem->set_roark(roark_plate_of(scene));
+    stage = std::move(fem);
   } else if (args.vision != "scripted") {
     throw std::invalid_argument("--vision '" + args.vision + "': expected twin, recorded or scripted");
   } else if (args.model == "fem") {
     say("session: meshing and factorising the membrane...");
-    stage = std::make_unique<FemMembraneStage>(scene, haptic::beating_rim(scene.membrane.radius),
-                                               args.contact_nodes);
+    auto fem = std::make_unique<FemMembraneStage>(scene, haptic::beating_rim(scene.membrane.radius),
+                                                  args.contact_nodes);
+    fem->set_roark(roark_plate_of(scene));
+    stage = std::move(fem);
   } else if (args.model == "synthetic") {
     stage = std::make_unique<haptic::SyntheticMembrane>(
         haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius,

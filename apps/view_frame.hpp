@@ -1,16 +1,19 @@
 // apps/view_frame.hpp
 // The wiring between a session snapshot (haptic::SessionSnapshot) and the viewer's plain values
 // (render::Surface, positions, |u|, dots: the tracker's points when vision drives the session, else
-// the dot nodes of the FEM surface, and the tool) for `beatsim view`, with the two display
-// toggles: the paper's collision test (haptic/collision_paper.hpp, on the 31 dots and 16 rim
-// nodes) instead of the servo loop's god object, and the Roark oracle (paper eq. 4.1 from the
-// proxy depth) instead of the FEM force. Header-only so that a test drives the very same code.
+// the dot nodes of the FEM surface, and the tool) for `beatsim view`. The tool is what the servo
+// loop did at the snapshot's tick: its collision mode and force source (the `c` and `f` keys switch
+// the loop, SessionRunner::set_collision / set_force_source) are named by loop_mode_text. update()
+// can still overlay the paper's test and the Roark oracle for display (a comparison the loop does
+// not run). Header-only so that a test drives the very same code.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
+#include <string>
 #include <vector>
 
+#include "apps/fem_stage.hpp"
 #include "fem/roark.hpp"
 #include "haptic/collision_paper.hpp"
 #include "haptic/session_runner.hpp"
@@ -23,10 +26,18 @@ namespace beatsim::app {
 
 // The plate the Roark oracle (paper eq. 4.1) sees: the membrane, or for the heart patch a clamped
 // disc of its half-width and thickness.
-inline fem::Plate plate_of(const mesh::Scene& s) {
-  if (s.kind == mesh::SceneKind::membrane)
-    return {s.material.E, s.material.nu, s.membrane.radius, s.membrane.thickness};
-  return {s.material.E, s.material.nu, std::min(s.heart.length, s.heart.width) / 2, s.heart.thickness};
+inline fem::Plate plate_of(const mesh::Scene& s) { return roark_plate_of(s).plate; }
+
+// What the user feels at the snapshot's tick: the loop's collision test and force law.
+inline std::string loop_mode_text(const haptic::SessionSnapshot& s, const mesh::Scene& scene) {
+  const bool membrane = scene.kind == mesh::SceneKind::membrane;
+  std::string text = s.collision == haptic::CollisionMode::paper
+                         ? (membrane ? "paper collision (3 nearest of 47 nodes)"
+                                     : "paper collision (3 nearest tracked points)")
+                         : "robust collision (proxy)";
+  text += " | ";
+  text += s.force_source == haptic::ForceSource::roark ? roark_plate_of(scene).label : "FEM force";
+  return text;
 }
 
 // Everything the viewer needs from one session snapshot, in the viewer's plain values, plus what

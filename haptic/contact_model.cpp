@@ -1,6 +1,7 @@
 #include "haptic/contact_model.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 
 #include <cmath>
 
