@@ -1,5 +1,5 @@
 beatsim_test(NAME haptic_unit_tests LABEL unit
-  SOURCES collision_test.cpp rendering_test.cpp
+  SOURCES collision_test.cpp rendering_test.cpp modes_test.cpp
   DEPS beatsim::haptic)
 # Replaces the global operator new (allocation counting), so it is its own executable.
 beatsim_test(NAME haptic_runtime_tests LABEL unit
