@@ -25,6 +25,7 @@
 #include "haptic/session_runner.hpp"
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
+#include "test_surfaces.hpp"
 
 // Counts heap allocations made by threads that set t_counting. The replaced operators pair
 // malloc with free; GCC 12 cannot see that through inlining and warns of a mismatch.
@@ -352,6 +353,89 @@ TEST(InputDevice, PoseWrittenFromAnotherThreadIsSeenByTheLoopWithoutAllocating) 
   EXPECT_EQ(before_close.count, loop.ticks() + 1);  // every tick and the loop's final zero
   dev.close();
   EXPECT_EQ(dev.commanded_force().force.norm(), 0.0);
+}
+
+// A real 1.5 s loop whose modes are switched from another thread while the stylus presses: no
+// allocation, every switch shows in the log at about the time it was made, the force sent never
+// steps beyond the safety rate limit, and contact holds through all of them.
+TEST(ServoLoop, SwitchesModesMidRunWithoutAllocatingOrKicking) {
+  ContactModel base = test::plane_model(test::plane(10, 5.0));
+  for (int v = 0; v < base.surface.vertex_count(); ++v) {
+    const Eigen::Vector3d& q = base.surface.positions[static_cast<std::size_t>(v)];
+    if (std::lround(q.x() / 5) % 2 == 0 && std::lround(q.y() / 5) % 2 == 0) base.paper_vertex.push_back(v);
+  }
+  base.roark_valid = true;
+  base.roark_compliance = fem::roark_deflection_at_load(1.0, 5.0, fem::Plate{});
+  ASSERT_TRUE(prepare_contact_model(base));
+  LatestValue<ContactModel> models(base);
+  models.publish(base);
+  // From 2 mm above to 0.3 mm deep at (3, 4) in 0.2 s, then held.
+  ScriptedDevice dev([](double t) { return Eigen::Vector3d(3, 4, 2 - 11.5 * std::min(t, 0.2)); }, 1e-3,
+                     phantom_premium_15a_limits(), 4000);
+  PipelineConfig pc;
+  pc.paper_eps = 0.3;
+  HapticPipeline p(dev.limits(), pc, 1e-3);
+  ServoConfig sc;
+  sc.log_capacity = 4096;
+  sc.epoch = monotonic_seconds();
+  ServoLoop loop(dev, p, models, sc);
+  std::atomic<bool> stop{false};
+  std::thread producer([&] {  // the 30 Hz refresh: the same plate, newly stamped
+    while (!stop) {
+      ContactModel& back = models.back();
+      back = base;
+      back.time = monotonic_seconds() - sc.epoch;
+      if (prepare_contact_model(back)) models.publish();
+      std::this_thread::sleep_for(std::chrono::milliseconds(33));
+    }
+  });
+  struct Switch {
+    double t;
+    CollisionMode c;
+    ForceSource f;
+  };
+  const std::vector<Switch> plan{{0.6, CollisionMode::robust, ForceSource::roark},
+                                 {0.9, CollisionMode::paper, ForceSource::roark},
+                                 {1.2, CollisionMode::robust, ForceSource::fem}};
+  std::thread switcher([&] {  // the viewer's keys
+    for (const Switch& w : plan) {
+      while (!stop && monotonic_seconds() - sc.epoch < w.t)
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      p.set_collision(w.c);
+      p.set_force_source(w.f);
+    }
+  });
+  dev.open();
+  g_allocations = 0;
+  t_counting = true;
+  loop.run(1.5);
+  t_counting = false;
+  stop = true;
+  producer.join();
+  switcher.join();
+  EXPECT_EQ(g_allocations.load(), 0u);
+  std::vector<HapticSample> log;
+  loop.log().drain([&](const HapticSample& x) { log.push_back(x); });
+  ASSERT_GT(log.size(), 1000u);
+  std::vector<double> switch_times;
+  double step_excess = 0;
+  bool contact_held = true;
+  for (std::size_t i = 1; i < log.size(); ++i) {
+    const HapticSample &a = log[i - 1], &b = log[i];
+    if (a.collision != b.collision || a.force_source != b.force_source) switch_times.push_back(b.time);
+    step_excess = std::max(
+        step_excess, (b.force - a.force).norm() - pc.safety.rate_limit * (b.time - a.time) * (1 + 1e-9));
+    if (b.time > 0.3) contact_held &= b.contact;
+  }
+  ASSERT_EQ(switch_times.size(), plan.size());
+  for (std::size_t k = 0; k < plan.size(); ++k) {
+    EXPECT_GE(switch_times[k], plan[k].t - 1e-3);
+    EXPECT_LT(switch_times[k], plan[k].t + 0.1);  // the switcher's sleep on a loaded machine
+  }
+  EXPECT_EQ(log.back().collision, CollisionMode::robust);
+  EXPECT_EQ(log.back().force_source, ForceSource::fem);
+  EXPECT_LE(step_excess, 1e-12);
+  EXPECT_TRUE(contact_held);
 }
 
 TEST(InputDevice, ClampsToTheWorkspace) {
