@@ -45,6 +45,39 @@ TEST(SessionCli, ShortRunWritesLogAndSummary) {
   EXPECT_GT(contact, 100);  // the simulated hand presses the membrane within the first second
 }
 
+// The run-time switches from the command line: the summary and every logged tick name the modes.
+TEST(SessionCli, CollisionAndForceOptions) {
+  const auto dir = scratch_dir("session_cli_modes");
+  const auto r = run_beatsim(
+      "session --vision scripted --model fem --set mesh.edge_length=8 --device phantom-sim --duration 1.2 "
+      "--collision paper --force roark --log '" +
+      (dir / "ticks.csv").string() + "' --summary '" + (dir / "summary.json").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("Roark eq. 4.1, membrane plate"));
+  const std::string json = slurp(dir / "summary.json");
+  EXPECT_THAT(json, HasSubstr("\"collision\": \"paper\""));
+  EXPECT_THAT(json, HasSubstr("\"force_source\": \"roark\""));
+  EXPECT_THAT(json, HasSubstr("\"mode_switches\": 0"));
+  std::ifstream csv(dir / "ticks.csv");
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_THAT(header, HasSubstr(",collision,force_source"));
+  int rows = 0, tagged = 0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    tagged += line.size() > 12 && line.compare(line.size() - 12, 12, ",paper,roark") == 0;
+  }
+  EXPECT_GT(rows, 500);
+  EXPECT_EQ(tagged, rows);
+
+  const auto bad = run_beatsim("session --vision scripted --model synthetic --duration 1 --collision gjk");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--collision 'gjk'"));
+  const auto none = run_beatsim("session --vision scripted --model synthetic --duration 1 --force roark");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_THAT(none.err, HasSubstr("--force roark"));
+}
+
 TEST(SessionCli, ScriptedDeviceFromCsv) {
   const auto dir = scratch_dir("session_cli_scripted");
   std::ofstream(dir / "path.csv") << "t_s,x_mm,y_mm,z_mm\n0,0,0,5\n0.5,0,0,-2\n1,0,0,5\n";
