@@ -70,6 +70,40 @@ TEST(FemStage, LocalModelEqualsAFullResolveAtEveryRefresh) {
   EXPECT_LT(worst, 1e-6);
 }
 
+// What the model stage hands the loop for the run-time switches: the paper's 47 nodes (31 dots,
+// 16 rim) where the solve left them, and eq. 4.1's compliance y/W at the contact point (against
+// fem::roark_* directly: the load that deflects that point by y, divided by y, is its stiffness).
+TEST(FemStage, FillsThePapersNodesAndTheRoarkCompliance) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
+  ContactFeedback fb;
+  fb.stylus = {9, -5, 1};
+  ContactModel out;
+  stage.refresh(0.1, fb, 1, out);
+  ASSERT_TRUE(prepare_contact_model(out));
+  EXPECT_FALSE(out.roark_valid);  // no plate given
+  stage.set_roark(app::roark_plate_of(scene));
+  stage.refresh(0.2, fb, 2, out);
+  ASSERT_TRUE(prepare_contact_model(out));
+  ASSERT_EQ(out.paper_vertex.size(), 47u);
+  const mesh::TetMesh& m = stage.model().mesh();
+  std::vector<int> expect = m.set("dots");
+  expect.insert(expect.end(), m.set("rim").begin(), m.set("rim").end());
+  for (std::size_t i = 0; i < 47; ++i) {
+    const int v = out.paper_vertex[i];
+    EXPECT_EQ(out.surface.node_ids[static_cast<std::size_t>(v)], expect[i]);
+    EXPECT_EQ(out.paper_nodes[i], out.surface.positions[static_cast<std::size_t>(v)]);
+  }
+  ASSERT_TRUE(out.roark_valid);
+  const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
+                         scene.membrane.thickness};
+  const double p = std::hypot(9.0, 5.0), y = 0.7;
+  EXPECT_NEAR(1 / out.roark_compliance, fem::roark_force_from_deflection(y, p, plate) / y,
+              1e-9 / out.roark_compliance);
+  // A rim node: the plate is rigid there (held at 0.95 a, far stiffer than the centre).
+  EXPECT_LT(out.paper_roark_compliance[46], 0.02 * out.roark_compliance);
+}
+
 TEST(FemStage, CachedStiffnessIsTheStiffnessOfAFreshLocalModel) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
   app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
