@@ -48,6 +48,7 @@ struct ViewArgs {
   double safe_limit = 1.5;
   int contact_nodes = 6;
   bool no_realtime = false;
+  double spin_us = 50;  // servo spin before each deadline (beatsim session uses 700)
   int width = 1024, height = 768;
 };
 
@@ -164,6 +165,7 @@ void run(const ViewArgs& a) {
   cfg.fem_rate = scene.rates.fem;
   cfg.servo.rate = scene.rates.haptic;
   cfg.servo.realtime = !a.no_realtime;
+  cfg.servo.spin_time = a.spin_us * 1e-6;
   cfg.servo.log_capacity = 1 << 15;
   cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
   const std::map<std::string, std::string> meta{{"scene", scene.name},
@@ -386,6 +388,8 @@ const Command command(60, [](CLI::App& root) {
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the haptic local model, 1..12")
       ->capture_default_str();
   cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
+  cmd->add_option("--spin-us", args->spin_us, "Servo loop: spin this long before each deadline, us (< 1000)")
+      ->capture_default_str();
   cmd->add_option("--width", args->width, "Window width, pixels")->capture_default_str();
   cmd->add_option("--height", args->height, "Window height, pixels")->capture_default_str();
   cmd->callback([args] { run(*args); });
