@@ -48,6 +48,40 @@ void BM_ServoTickCompute(benchmark::State& state) {
 }
 BENCHMARK(BM_ServoTickCompute);
 
+// The same tick in each mode (0 robust+fem, 1 robust+roark, 2 paper+fem, 3 paper+roark) and, for
+// arg 4, switching every 50 ticks (always cross-fading: both modes rendered, the worst case).
+void BM_ServoTickComputeModes(benchmark::State& state) {
+  static ContactModel model = [] {
+    ContactModel m = fixture().model;
+    const int nv = m.surface.vertex_count();
+    for (int k = 0; k < 47; ++k) m.paper_vertex.push_back(k * (nv - 1) / 46);
+    m.roark_valid = true;
+    m.roark_compliance = 2.0;
+    m.paper_roark_compliance.assign(47, 1.5);
+    prepare_contact_model(m);
+    return m;
+  }();
+  const int arg = static_cast<int>(state.range(0));
+  PipelineConfig pc;
+  pc.collision = arg == 2 || arg == 3 ? CollisionMode::paper : CollisionMode::robust;
+  pc.force_source = arg == 1 || arg == 3 ? ForceSource::roark : ForceSource::fem;
+  HapticPipeline p(phantom_premium_15a_limits(), pc, 1e-3);
+  double t = 0;
+  int i = 0;
+  for (auto _ : state) {
+    const double a = 2 * std::numbers::pi * (i % 1000) / 1000.0;
+    const Eigen::Vector3d x(4 + 2 * std::cos(a), 3 + 2 * std::sin(a), i < 5 ? 3.0 : -2.0);
+    if (arg == 4 && i % 50 == 0) {
+      p.set_collision((i / 50) % 2 ? CollisionMode::paper : CollisionMode::robust);
+      p.set_force_source((i / 100) % 2 ? ForceSource::roark : ForceSource::fem);
+    }
+    ++i;
+    benchmark::DoNotOptimize(p.step(t, x, &model));
+    t += 1e-3;
+  }
+}
+BENCHMARK(BM_ServoTickComputeModes)->DenseRange(0, 4);
+
 void BM_ClosestPointGrid(benchmark::State& state) {
   Fixture& f = fixture();
   int i = 0;
