@@ -6,7 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "apps/fem_stage.hpp"
@@ -269,6 +273,70 @@ TEST(VisionStage, FramesTheTrackerFlagsKeepTheLastGoodModelInARealSession) {
   ASSERT_GE(seen.size(), 10u);
   EXPECT_GT(seen.back().first, seen[seen.size() / 2].first);
   EXPECT_THAT(s.vision, ::testing::HasSubstr("dot tracker"));
+}
+
+// A real 1.6 s session on the FEM membrane, its modes switched through SessionRunner while the
+// stylus presses (as the viewer's c and f keys do): the per-tick CSV's mode columns show each
+// switch, the summary counts them, and no logged force steps beyond the safety rate limit.
+TEST(FemStage, SessionSwitchesModesThroughTheRunner) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  app::FemMembraneStage stage(
+      scene, [](const Eigen::Vector3d&, double) { return Eigen::Vector3d::Zero(); }, 6);
+  stage.set_roark(app::roark_plate_of(scene));
+  InputDevice dev(1e-3);
+  dev.set_pose({11, 5, -1.0});  // inside the dot lattice, pressed 1 mm
+  SessionConfig cfg;
+  cfg.duration = 1.6;
+  cfg.log = std::filesystem::temp_directory_path() / ("beatsim_modes_" + std::to_string(::getpid()) + ".csv");
+  cfg.pipeline.paper_eps = 0.3;
+  SessionRunner runner(dev, stage, cfg);
+  runner.start();
+  const double t0 = monotonic_seconds();
+  auto at = [&](double t) {
+    while (monotonic_seconds() - t0 < t) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  at(0.7);
+  EXPECT_TRUE(runner.set_force_source(ForceSource::roark));
+  at(1.0);
+  EXPECT_TRUE(runner.set_collision(CollisionMode::paper));
+  at(1.3);
+  EXPECT_TRUE(runner.set_force_source(ForceSource::fem));
+  const SessionSummary s = runner.wait();
+  EXPECT_EQ(s.collision_start, "robust");
+  EXPECT_EQ(s.force_start, "fem");
+  EXPECT_EQ(s.collision_end, "paper");
+  EXPECT_EQ(s.force_end, "fem");
+  EXPECT_EQ(s.mode_switches, 3u);
+  std::ifstream csv(cfg.log);
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_THAT(line, ::testing::EndsWith(",collision,force_source"));
+  std::vector<std::string> modes;
+  double prev_t = -1, excess = 0;
+  Eigen::Vector3d prev_f = Eigen::Vector3d::Zero();
+  int contact_after_press = 0, rows_after_press = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 22u);
+    const double t = std::stod(c[0]);
+    const Eigen::Vector3d f(std::stod(c[9]), std::stod(c[10]), std::stod(c[11]));
+    if (prev_t >= 0)
+      excess = std::max(excess, (f - prev_f).norm() - cfg.pipeline.safety.rate_limit * (t - prev_t) - 1e-4);
+    prev_t = t;
+    prev_f = f;
+    const std::string mode = c[20] + "+" + c[21];
+    if (modes.empty() || modes.back() != mode) modes.push_back(mode);
+    if (t > 0.6) {
+      ++rows_after_press;
+      contact_after_press += c[7] == "1";
+    }
+  }
+  std::filesystem::remove(cfg.log);
+  EXPECT_EQ(modes, (std::vector<std::string>{"robust+fem", "robust+roark", "paper+roark", "paper+fem"}));
+  EXPECT_LE(excess, 0.0);  // the CSV's 5 decimals allow the 1e-4 N above
+  EXPECT_GT(contact_after_press, rows_after_press * 9 / 10);
 }
 
 TEST(VisionStage, SsdTrackerOnTheTwinsBeatingHeartRecoversTheTruth) {
