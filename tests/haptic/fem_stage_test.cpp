@@ -310,7 +310,7 @@ TEST(FemStage, SessionSwitchesModesThroughTheRunner) {
   std::ifstream csv(cfg.log);
   std::string line;
   std::getline(csv, line);
-  ASSERT_THAT(line, ::testing::EndsWith(",collision,force_source"));
+  ASSERT_THAT(line, ::testing::EndsWith(",paper_collision,roark_force"));
   std::vector<std::string> modes;
   double prev_t = -1, excess = 0;
   Eigen::Vector3d prev_f = Eigen::Vector3d::Zero();
@@ -334,7 +334,8 @@ TEST(FemStage, SessionSwitchesModesThroughTheRunner) {
     }
   }
   std::filesystem::remove(cfg.log);
-  EXPECT_EQ(modes, (std::vector<std::string>{"robust+fem", "robust+roark", "paper+roark", "paper+fem"}));
+  // paper_collision + roark_force: robust+fem, robust+roark, paper+roark, paper+fem.
+  EXPECT_EQ(modes, (std::vector<std::string>{"0+0", "0+1", "1+1", "1+0"}));
   EXPECT_LE(excess, 0.0);  // the CSV's 5 decimals allow the 1e-4 N above
   EXPECT_GT(contact_after_press, rows_after_press * 9 / 10);
 }

@@ -61,11 +61,11 @@ TEST(SessionCli, CollisionAndForceOptions) {
   std::ifstream csv(dir / "ticks.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_THAT(header, HasSubstr(",collision,force_source"));
+  EXPECT_THAT(header, HasSubstr(",paper_collision,roark_force"));
   int rows = 0, tagged = 0;
   while (std::getline(csv, line)) {
     ++rows;
-    tagged += line.size() > 12 && line.compare(line.size() - 12, 12, ",paper,roark") == 0;
+    tagged += line.size() > 4 && line.compare(line.size() - 4, 4, ",1,1") == 0;
   }
   EXPECT_GT(rows, 500);
   EXPECT_EQ(tagged, rows);
