@@ -48,7 +48,11 @@ struct ViewArgs {
   double safe_limit = 1.5;
   int contact_nodes = 6;
   bool no_realtime = false;
-  double spin_us = 50;  // servo spin before each deadline (beatsim session uses 700)
+  // Servo spin before each deadline. 50 us, not session's 700, by the figures on the 104 820-tet
+  // heart patch (10 s offscreen, two runs each, machine shared): missed ticks 8 / 20 at 50 us and
+  // 6 / 18 at 700 us (no real gain), frame ms p99 39 / 35 against 63 / 67: the viewer thread and
+  // llvmpipe are not pinned and run on the servo's CPU about half the time (ps -L psr samples).
+  double spin_us = 50;
   int width = 1024, height = 768;
 };
 
