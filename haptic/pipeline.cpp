@@ -128,8 +128,10 @@ HapticSample HapticPipeline::step(double t, const Eigen::Vector3d& stylus, const
     s.contact = now.contact;
     s.collision = cm;
     s.force_source = fs;
-    // The FEM is loaded where the god object touches (it tracks the contact face in both modes).
-    feedback_.triangle = c.active ? c.triangle : -1;
+    // The FEM is loaded where the god object touches, in robust mode only: the paper's algorithm
+    // renders from the surface as measured and does not load the model (its held nodes would
+    // otherwise push the model away from the stylus each refresh and chatter at the FEM rate).
+    feedback_.triangle = c.active && cm == CollisionMode::robust ? c.triangle : -1;
     feedback_.bary = c.bary;
   } else {
     s.proxy = stylus;

@@ -15,6 +15,7 @@
 // nodes the force the active law gives for the stylus's depth below the plane of the three nodes
 // (FEM: the node's compliance in the local model, zero for a node outside the contact set or held
 // by vision; Roark: eq. 4.1 at the node), interpolated with the test's barycentric weights.
+// In paper mode the contact feedback carries no load: the paper renders from the measured surface.
 #pragma once
 
 #include <Eigen/Core>
