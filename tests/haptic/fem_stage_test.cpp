@@ -6,7 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "apps/fem_stage.hpp"
@@ -68,6 +72,40 @@ TEST(FemStage, LocalModelEqualsAFullResolveAtEveryRefresh) {
   std::printf("fem local model vs full re-solve: worst relative error %.3g (%d nodes)\n", worst,
               m.node_count());
   EXPECT_LT(worst, 1e-6);
+}
+
+// What the model stage hands the loop for the run-time switches: the paper's 47 nodes (31 dots,
+// 16 rim) where the solve left them, and eq. 4.1's compliance y/W at the contact point (against
+// fem::roark_* directly: the load that deflects that point by y, divided by y, is its stiffness).
+TEST(FemStage, FillsThePapersNodesAndTheRoarkCompliance) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
+  ContactFeedback fb;
+  fb.stylus = {9, -5, 1};
+  ContactModel out;
+  stage.refresh(0.1, fb, 1, out);
+  ASSERT_TRUE(prepare_contact_model(out));
+  EXPECT_FALSE(out.roark_valid);  // no plate given
+  stage.set_roark(app::roark_plate_of(scene));
+  stage.refresh(0.2, fb, 2, out);
+  ASSERT_TRUE(prepare_contact_model(out));
+  ASSERT_EQ(out.paper_vertex.size(), 47u);
+  const mesh::TetMesh& m = stage.model().mesh();
+  std::vector<int> expect = m.set("dots");
+  expect.insert(expect.end(), m.set("rim").begin(), m.set("rim").end());
+  for (std::size_t i = 0; i < 47; ++i) {
+    const int v = out.paper_vertex[i];
+    EXPECT_EQ(out.surface.node_ids[static_cast<std::size_t>(v)], expect[i]);
+    EXPECT_EQ(out.paper_nodes[i], out.surface.positions[static_cast<std::size_t>(v)]);
+  }
+  ASSERT_TRUE(out.roark_valid);
+  const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
+                         scene.membrane.thickness};
+  const double p = std::hypot(9.0, 5.0), y = 0.7;
+  EXPECT_NEAR(1 / out.roark_compliance, fem::roark_force_from_deflection(y, p, plate) / y,
+              1e-9 / out.roark_compliance);
+  // A rim node: the plate is rigid there (held at 0.95 a, far stiffer than the centre).
+  EXPECT_LT(out.paper_roark_compliance[46], 0.02 * out.roark_compliance);
 }
 
 TEST(FemStage, CachedStiffnessIsTheStiffnessOfAFreshLocalModel) {
@@ -235,6 +273,71 @@ TEST(VisionStage, FramesTheTrackerFlagsKeepTheLastGoodModelInARealSession) {
   ASSERT_GE(seen.size(), 10u);
   EXPECT_GT(seen.back().first, seen[seen.size() / 2].first);
   EXPECT_THAT(s.vision, ::testing::HasSubstr("dot tracker"));
+}
+
+// A real 1.6 s session on the FEM membrane, its modes switched through SessionRunner while the
+// stylus presses (as the viewer's c and f keys do): the per-tick CSV's mode columns show each
+// switch, the summary counts them, and no logged force steps beyond the safety rate limit.
+TEST(FemStage, SessionSwitchesModesThroughTheRunner) {
+  const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
+  app::FemMembraneStage stage(
+      scene, [](const Eigen::Vector3d&, double) { return Eigen::Vector3d::Zero(); }, 6);
+  stage.set_roark(app::roark_plate_of(scene));
+  InputDevice dev(1e-3);
+  dev.set_pose({11, 5, -1.0});  // inside the dot lattice, pressed 1 mm
+  SessionConfig cfg;
+  cfg.duration = 1.6;
+  cfg.log = std::filesystem::temp_directory_path() / ("beatsim_modes_" + std::to_string(::getpid()) + ".csv");
+  cfg.pipeline.paper_eps = 0.3;
+  SessionRunner runner(dev, stage, cfg);
+  runner.start();
+  const double t0 = monotonic_seconds();
+  auto at = [&](double t) {
+    while (monotonic_seconds() - t0 < t) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  };
+  at(0.7);
+  EXPECT_TRUE(runner.set_force_source(ForceSource::roark));
+  at(1.0);
+  EXPECT_TRUE(runner.set_collision(CollisionMode::paper));
+  at(1.3);
+  EXPECT_TRUE(runner.set_force_source(ForceSource::fem));
+  const SessionSummary s = runner.wait();
+  EXPECT_EQ(s.collision_start, "robust");
+  EXPECT_EQ(s.force_start, "fem");
+  EXPECT_EQ(s.collision_end, "paper");
+  EXPECT_EQ(s.force_end, "fem");
+  EXPECT_EQ(s.mode_switches, 3u);
+  std::ifstream csv(cfg.log);
+  std::string line;
+  std::getline(csv, line);
+  ASSERT_THAT(line, ::testing::EndsWith(",paper_collision,roark_force"));
+  std::vector<std::string> modes;
+  double prev_t = -1, excess = 0;
+  Eigen::Vector3d prev_f = Eigen::Vector3d::Zero();
+  int contact_after_press = 0, rows_after_press = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+    ASSERT_EQ(c.size(), 22u);
+    const double t = std::stod(c[0]);
+    const Eigen::Vector3d f(std::stod(c[9]), std::stod(c[10]), std::stod(c[11]));
+    if (prev_t >= 0)
+      excess = std::max(excess, (f - prev_f).norm() - cfg.pipeline.safety.rate_limit * (t - prev_t) - 1e-4);
+    prev_t = t;
+    prev_f = f;
+    const std::string mode = c[20] + "+" + c[21];
+    if (modes.empty() || modes.back() != mode) modes.push_back(mode);
+    if (t > 0.6) {
+      ++rows_after_press;
+      contact_after_press += c[7] == "1";
+    }
+  }
+  std::filesystem::remove(cfg.log);
+  // paper_collision + roark_force: robust+fem, robust+roark, paper+roark, paper+fem.
+  EXPECT_EQ(modes, (std::vector<std::string>{"0+0", "0+1", "1+1", "1+0"}));
+  EXPECT_LE(excess, 0.0);  // the CSV's 5 decimals allow the 1e-4 N above
+  EXPECT_GT(contact_after_press, rows_after_press * 9 / 10);
 }
 
 TEST(VisionStage, SsdTrackerOnTheTwinsBeatingHeartRecoversTheTruth) {
