@@ -12,7 +12,7 @@
 #include <string>
 
 #include "apps/fem_stage.hpp"
-#include "fem/element.hpp"
+#include "fem/element.hpp"  // von_mises
 #include "fem/stress.hpp"
 #include "haptic/model_stage.hpp"
 #include "mesh/scene.hpp"
@@ -28,26 +28,18 @@ inline render::VolumeFields fem_volume_fields(const mesh::TetMesh& m, const mesh
   render::VolumeFields f;
   f.displacement = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
       u.data(), m.node_count(), 3);
-  const Eigen::MatrixXd s = fem::element_stresses(m, material, u);
-  const int n = static_cast<int>(m.tets.cols());
+  const Eigen::MatrixXd eps = fem::element_strains(m, u);
+  const Eigen::MatrixXd sig = fem::element_stresses(m, material, u);
   f.stress.resize(m.tet_count(), 6);
   f.strain.resize(m.tet_count(), 6);
   f.von_mises.resize(m.tet_count());
-  Eigen::MatrixX3d X(n, 3);
-  Eigen::VectorXd ue(3 * n);
   constexpr int to_vtk[6] = {0, 1, 2, 5, 3, 4};  // VTK column k holds fem component to_vtk[k]
   for (int e = 0; e < m.tet_count(); ++e) {
-    for (int a = 0; a < n; ++a) {
-      X.row(a) = m.nodes.row(m.tets(e, a));
-      ue.segment<3>(3 * a) = u.segment<3>(3 * m.tets(e, a));
-    }
-    const fem::Vector6d eps = fem::element_strain(X, ue, Eigen::Vector3d::Constant(0.25));
-    const fem::Vector6d sig = s.row(e).transpose();
     for (int k = 0; k < 6; ++k) {
-      f.stress(e, k) = sig(to_vtk[k]);
-      f.strain(e, k) = (k < 3 ? 1.0 : 0.5) * eps(to_vtk[k]);
+      f.stress(e, k) = sig(e, to_vtk[k]);
+      f.strain(e, k) = (k < 3 ? 1.0 : 0.5) * eps(e, to_vtk[k]);
     }
-    f.von_mises(e) = fem::von_mises(sig);
+    f.von_mises(e) = fem::von_mises(sig.row(e).transpose());
   }
   f.tensors_at = render::At::cells;
   return f;

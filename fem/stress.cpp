@@ -6,13 +6,11 @@
 
 namespace beatsim::fem {
 
-Eigen::MatrixXd element_stresses(const mesh::TetMesh& mesh, const mesh::Material& material,
-                                 const Eigen::VectorXd& u) {
+Eigen::MatrixXd element_strains(const mesh::TetMesh& mesh, const Eigen::VectorXd& u) {
   if (u.size() != 3 * mesh.node_count())
-    throw std::invalid_argument("element_stresses: u has the wrong size");
-  const Matrix6d D = elasticity_matrix(material.E, material.nu);
+    throw std::invalid_argument("element strains/stresses: u has the wrong size");
   const int n = static_cast<int>(mesh.tets.cols());
-  Eigen::MatrixXd S(mesh.tet_count(), 6);
+  Eigen::MatrixXd E(mesh.tet_count(), 6);
   Eigen::MatrixX3d X(n, 3);
   Eigen::VectorXd ue(3 * n);
   for (int e = 0; e < mesh.tet_count(); ++e) {
@@ -20,9 +18,15 @@ Eigen::MatrixXd element_stresses(const mesh::TetMesh& mesh, const mesh::Material
       X.row(a) = mesh.nodes.row(mesh.tets(e, a));
       ue.segment<3>(3 * a) = u.segment<3>(3 * mesh.tets(e, a));
     }
-    S.row(e) = element_stress(X, D, ue, Eigen::Vector3d::Constant(0.25)).transpose();
+    E.row(e) = element_strain(X, ue, Eigen::Vector3d::Constant(0.25)).transpose();
   }
-  return S;
+  return E;
+}
+
+Eigen::MatrixXd element_stresses(const mesh::TetMesh& mesh, const mesh::Material& material,
+                                 const Eigen::VectorXd& u) {
+  // sigma = D eps per element; D is symmetric, so the rows are eps^T D.
+  return element_strains(mesh, u) * elasticity_matrix(material.E, material.nu);
 }
 
 Eigen::VectorXd element_von_mises(const mesh::TetMesh& mesh, const mesh::Material& material,

@@ -1,6 +1,6 @@
 // fem/stress.hpp
-// Stress recovery on the whole mesh: the stress (Voigt, MPa) and its von Mises equivalent at each
-// element's centroid, from a displacement field.
+// Strain and stress recovery on the whole mesh: the strain, the stress (Voigt) and its von Mises
+// equivalent at each element's centroid, from a displacement field.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,6 +9,10 @@
 #include "mesh/tet_mesh.hpp"
 
 namespace beatsim::fem {
+
+// u: 3N displacements (mm). Returns #T by 6 centroid strains (xx yy zz yz xz xy, engineering
+// shear strains gamma = 2 eps_ij, dimensionless).
+Eigen::MatrixXd element_strains(const mesh::TetMesh& mesh, const Eigen::VectorXd& u);
 
 // u: 3N displacements (mm). Returns #T by 6 centroid stresses (xx yy zz yz xz xy, MPa).
 Eigen::MatrixXd element_stresses(const mesh::TetMesh& mesh, const mesh::Material& material,

@@ -265,5 +265,23 @@ TEST(Stress, UniaxialBarRecoversSigmaAndVonMises) {
   }
 }
 
+// A linear field u = A x has the constant strain sym(A) in every element, shear in engineering
+// form (gamma_yz = A_yz + A_zy ...), for both element orders.
+TEST(Stress, ElementStrainsOfALinearFieldAreSymA) {
+  Eigen::Matrix3d A;
+  A << 0.010, 0.002, -0.003, 0.004, -0.005, 0.001, 0.006, -0.002, 0.007;
+  for (int order : {1, 2}) {
+    mesh::TetMesh m = test::box_mesh(2, 2, 2, 3.0, 2.0, 1.0);
+    if (order == 2) m = test::make_quadratic(m);
+    Eigen::VectorXd u(3 * m.node_count());
+    for (int n = 0; n < m.node_count(); ++n) u.segment<3>(3 * n) = A * m.nodes.row(n).transpose();
+    const Eigen::MatrixXd E = element_strains(m, u);
+    Vector6d expect;
+    expect << A(0, 0), A(1, 1), A(2, 2), A(1, 2) + A(2, 1), A(0, 2) + A(2, 0), A(0, 1) + A(1, 0);
+    for (int e = 0; e < m.tet_count(); ++e)
+      EXPECT_LT((E.row(e).transpose() - expect).norm(), 1e-12) << "order " << order << " element " << e;
+  }
+}
+
 }  // namespace
 }  // namespace beatsim::fem
