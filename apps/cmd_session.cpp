@@ -91,18 +91,10 @@ void run(const SessionArgs& args) {
 #else
   if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
 #endif
-  haptic::SessionConfig cfg;
-  cfg.duration = args.duration;
-  cfg.camera_rate = scene.rates.camera;
-  cfg.fem_rate = scene.rates.fem;
-  cfg.servo.rate = scene.rates.haptic;
-  cfg.servo.realtime = !args.no_realtime;
-  cfg.servo.spin_time = args.spin_us * 1e-6;
-  cfg.servo.log_capacity = 1 << 15;
+  haptic::SessionConfig cfg = session_config(scene, args.duration, !args.no_realtime, args.spin_us);
   cfg.pin_cpus = !args.no_pin;
   cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
-  cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
   cfg.pipeline.collision = collision;
   cfg.pipeline.force_source = force;
   cfg.log = args.log;

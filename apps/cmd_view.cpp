@@ -167,15 +167,8 @@ void run(const ViewArgs& a) {
                                 "': expected interactive, phantom-sim or scripted:FILE");
   }
 
-  haptic::SessionConfig cfg;
-  cfg.duration = a.offscreen ? a.duration : 0;  // on screen: until q
-  cfg.camera_rate = scene.rates.camera;
-  cfg.fem_rate = scene.rates.fem;
-  cfg.servo.rate = scene.rates.haptic;
-  cfg.servo.realtime = !a.no_realtime;
-  cfg.servo.spin_time = a.spin_us * 1e-6;
-  cfg.servo.log_capacity = 1 << 15;
-  cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
+  // Off screen for --duration; on screen (duration 0) until q.
+  haptic::SessionConfig cfg = session_config(scene, a.offscreen ? a.duration : 0, !a.no_realtime, a.spin_us);
   const std::map<std::string, std::string> meta{{"scene", scene.name},
                                                 {"safe_force_N", std::to_string(a.safe_limit)},
                                                 {"device", device_name},

@@ -15,12 +15,29 @@
 #include "fem/roark.hpp"
 #include "haptic/frame_source.hpp"
 #include "haptic/model_stage.hpp"
+#include "haptic/session.hpp"
 #include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "vision/rig.hpp"
 
 namespace beatsim::app {
+
+// The runtime settings both `session` and `view` take from the scene: the camera, FEM and haptic
+// rates, the servo's real-time request and spin, and the renderer's blend over one FEM period.
+inline haptic::SessionConfig session_config(const mesh::Scene& scene, double duration, bool realtime,
+                                            double spin_us) {
+  haptic::SessionConfig cfg;
+  cfg.duration = duration;
+  cfg.camera_rate = scene.rates.camera;
+  cfg.fem_rate = scene.rates.fem;
+  cfg.servo.rate = scene.rates.haptic;
+  cfg.servo.realtime = realtime;
+  cfg.servo.spin_time = spin_us * 1e-6;
+  cfg.servo.log_capacity = 1 << 15;
+  cfg.pipeline.render.blend_time = 1 / scene.rates.fem;
+  return cfg;
+}
 
 struct SessionStageOptions {
   std::string vision = "twin";  // twin | recorded | scripted
