@@ -1,9 +1,9 @@
 beatsim_test(NAME fem_unit_tests LABEL unit
-  SOURCES roark_test.cpp element_test.cpp condensation_test.cpp drivers_test.cpp
+  SOURCES roark_test.cpp roark_fit_test.cpp element_test.cpp condensation_test.cpp drivers_test.cpp
   DEPS beatsim::fem)
 # Finer meshes: the regularised estimator against a finer truth mesh, the Roark validation.
 beatsim_test(NAME fem_integration_tests LABEL integration
-  SOURCES estimator_test.cpp cli_test.cpp coarse_mesh_test.cpp
+  SOURCES estimator_test.cpp roark_fit_fem_test.cpp cli_test.cpp coarse_mesh_test.cpp
   DEPS beatsim::fem beatsim::mesh)
 beatsim_test(NAME fem_slow_tests LABEL slow TIMEOUT 1800
   SOURCES validation_test.cpp
