@@ -8,6 +8,8 @@
 
 #include "tests/support/test_support.hpp"
 #include "vision/motion_prediction.hpp"
+#include "vision/predictors.hpp"
+#include "vision/recorded_motion.hpp"
 
 namespace beatsim::vision {
 namespace {
@@ -64,6 +66,43 @@ TEST_P(RecordedHeart, PredictionBeatsHoldingTheLastSample) {
 
 INSTANTIATE_TEST_SUITE_P(Uestc, RecordedHeart,
                          ::testing::Values("measuresPhantom.csv", "measuresInvivo.csv"));
+
+}  // namespace
+}  // namespace beatsim::vision
+
+namespace beatsim::vision {
+namespace {
+
+// The three predictors one camera frame ahead on the recordings resampled to 30 Hz (Lanczos,
+// vision/recorded_motion.hpp), scored after a 10 s warm-up over the rest (about 20 s). The
+// recording is its own truth: its tracking noise is in both the input and the score.
+class RecordedPredictors : public ::testing::TestWithParam<std::pair<const char*, double>> {};
+
+TEST_P(RecordedPredictors, AutoregressiveFloorAgainstHoldingTheLastSample) {
+  BEATSIM_REQUIRE_DATA("heart_motion_3d_trajectories_uestc");
+  const auto [which, floor] = GetParam();
+  const RecordedMotion m = resample(read_uestc_motion(uestc_motion_file(which, test::data_dir())), 30.0);
+  const std::vector<double> t = sample_times(m);
+  const PredictionComparison c = compare_predictors(t, m.position, {}, m.position, 1.0 / 30, 10.0);
+  const PredictionComparison f =
+      compare_predictors(t, m.position, {}, m.position, 1.0 / 30, 10.0, PredictorKind::fourier);
+  std::printf(
+      "%s at 30 Hz (Lanczos from an assumed 25 fps): motion %.3f mm RMS; one frame ahead after %.0f s "
+      "(%d samples): hold %.4f mm, linear %.4f mm, autoregressive %.4f mm, fourier %.4f mm; "
+      "residual_vs_hold %.3f (floor %.2f, goal 0.2 %s), linear_vs_hold %.3f\n",
+      which, c.raw_rms_mm.value_or(NAN), c.warmup_s, c.scored, c.hold_rms_mm.value_or(NAN),
+      c.linear_rms_mm.value_or(NAN), c.predictor_rms_mm.value_or(NAN), f.predictor_rms_mm.value_or(NAN),
+      c.residual_vs_hold.value_or(NAN), floor, c.residual_vs_hold.value_or(1) <= 0.2 ? "met" : "not met",
+      c.linear_vs_hold.value_or(NAN));
+  ASSERT_TRUE(c.residual_vs_hold.has_value());
+  EXPECT_GT(c.scored, 500);
+  EXPECT_LE(*c.residual_vs_hold, floor);
+  EXPECT_LT(*c.predictor_rms_mm, *c.linear_rms_mm);
+}
+
+INSTANTIATE_TEST_SUITE_P(Uestc, RecordedPredictors,
+                         ::testing::Values(std::pair<const char*, double>{"uestc-phantom", 0.5},
+                                           std::pair<const char*, double>{"uestc-invivo", 0.95}));
 
 }  // namespace
 }  // namespace beatsim::vision
