@@ -83,21 +83,36 @@ void AutoregressivePredictor::fit() {
     for (int j = i - p; j <= i && ok; ++j) ok = grid_[std::size_t(j)].real;
     if (ok) rows.push_back(i);
   }
-  if (static_cast<int>(rows.size()) < 2 * p) return;
-  Eigen::MatrixX3d a(p, 3);
-  Eigen::VectorXd x(p);
-  Eigen::MatrixXd normal(p, p);
-  Eigen::VectorXd rhs(p);
-  for (int axis = 0; axis < 3; ++axis) {
-    normal.setZero(), rhs.setZero();
-    for (int i : rows) {
-      for (int j = 0; j < p; ++j) x(j) = grid_[std::size_t(i - 1 - j)].p(axis) - mean(axis);
-      normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
-      rhs += x * (grid_[std::size_t(i)].p(axis) - mean(axis));
+  // At least two rows per unknown of a target.
+  if (static_cast<int>(rows.size()) < 2 * (s_.cross_axes ? 3 * p : p)) return;
+  // Regressor of target i: the p previous positions, newest first, minus the mean (3p).
+  const int q = 3 * p;
+  Eigen::VectorXd x(q);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(q, q);
+  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(q, 3);
+  for (int i : rows) {
+    for (int j = 0; j < p; ++j) x.segment<3>(3 * j) = grid_[std::size_t(i - 1 - j)].p - mean;
+    normal.selfadjointView<Eigen::Lower>().rankUpdate(x);
+    rhs += x * (grid_[std::size_t(i)].p - mean).transpose();
+  }
+  normal.triangularView<Eigen::Upper>() = normal.transpose();
+  const double lift = s_.ridge * normal.trace() / q + 1e-12;
+  Eigen::MatrixX3d a = Eigen::MatrixX3d::Zero(q, 3);
+  if (s_.cross_axes) {
+    normal.diagonal().array() += lift;
+    a = normal.ldlt().solve(rhs);
+  } else {
+    for (int c = 0; c < 3; ++c) {  // the axis's own lags only: rows 3 j + c
+      Eigen::MatrixXd own(p, p);
+      Eigen::VectorXd b(p);
+      for (int j = 0; j < p; ++j) {
+        b(j) = rhs(3 * j + c, c);
+        for (int k = 0; k < p; ++k) own(j, k) = normal(3 * j + c, 3 * k + c);
+      }
+      own.diagonal().array() += lift;
+      const Eigen::VectorXd sol = own.ldlt().solve(b);
+      for (int j = 0; j < p; ++j) a(3 * j + c, c) = sol(j);
     }
-    normal.triangularView<Eigen::Upper>() = normal.transpose();
-    normal.diagonal().array() += s_.ridge * normal.trace() / p + 1e-12;
-    a.col(axis) = normal.ldlt().solve(rhs);
   }
   if (!a.allFinite()) return;
   a_ = a;
@@ -113,7 +128,7 @@ Eigen::Vector3d AutoregressivePredictor::step(const std::vector<Eigen::Vector3d>
   Eigen::Vector3d next = mean_;
   const auto h = static_cast<int>(history.size());
   for (int j = 0; j < s_.order; ++j)
-    next += a_.row(j).transpose().cwiseProduct(history[std::size_t(h - 1 - j)] - mean_);
+    next += a_.middleRows<3>(3 * j).transpose() * (history[std::size_t(h - 1 - j)] - mean_);
   return next.cwiseMax(lo_).cwiseMin(hi_);
 }
 

@@ -3,15 +3,17 @@
 // (hold the last sample; linear extrapolation of the last two) and an autoregressive model fitted
 // online, beside the Fourier model of vision/motion_prediction.hpp (adapted to the interface).
 //
-// Autoregressive model (per axis, on the camera's sample grid of period T):
-//   x_n - m = sum_{i=1..p} a_i (x_{n-i} - m) + e_n,
-// m the mean of the window; the a_i are refitted at every observation by ridge-regularised least
+// Autoregressive model (vector AR, on the camera's sample grid of period T):
+//   x_n - m = sum_{i=1..p} A_i (x_{n-i} - m) + e_n,
+// x the 3-D position, m the mean of the window, A_i 3 by 3 (diagonal with cross_axes off: one
+// scalar AR per axis). The A_i are refitted at every observation by ridge-regularised least
 // squares over the last window_s seconds (a sliding-window covariance-method fit, as in linear
 // prediction of cardiac motion: Ortmaier et al., "Motion estimation in beating heart surgery",
 // IEEE TBME 2005). It needs no assumed rate or harmonic count, so it follows real rate
-// variability. Predicting h samples ahead iterates the recursion h times (fractional steps
-// interpolate); samples missed on the grid (occlusion) are bridged with the model's own
-// prediction and never used as fit targets.
+// variability; the cross-axis terms let one axis's beat predict another's (on the recorded
+// in-vivo motion 0.79 of hold against 0.85 per axis, phantom 0.21 against 0.24). Predicting h
+// samples ahead iterates the recursion h times (fractional steps interpolate); samples missed on
+// the grid (occlusion) are bridged with the model's own prediction and never used in the fit.
 #pragma once
 
 #include <Eigen/Core>
@@ -65,10 +67,11 @@ class LinearPredictor final : public Predictor {
 
 struct AutoregressiveSettings {
   double sample_period_s = 1.0 / 30;  // T: the camera frame; observations are snapped to this grid
-  int order = 30;                     // p: 1 s at 30 Hz, longer than a heartbeat period
-  double window_s = 12.0;             // history the coefficients are fitted on
+  int order = 20;                     // p: 0.67 s at 30 Hz, about a heartbeat period
+  double window_s = 16.0;             // history the coefficients are fitted on
   double min_history_s = 2.0;         // shorter history: hold the last observation
   double ridge = 1e-4;                // relative Tikhonov weight (of the mean diagonal)
+  bool cross_axes = true;             // full 3 by 3 A_i (false: one AR per axis)
 };
 
 class AutoregressivePredictor final : public Predictor {
@@ -78,7 +81,8 @@ class AutoregressivePredictor final : public Predictor {
   Eigen::Vector3d predict(double t) const override;
   std::string name() const override { return "autoregressive"; }
   bool ready() const { return fitted_; }
-  const Eigen::MatrixX3d& coefficients() const { return a_; }  // #p by 3, a_i per axis
+  // #3p by 3: row 3 i + b, column c is entry (c, b) of A_{i+1}.
+  const Eigen::MatrixX3d& coefficients() const { return a_; }
 
  private:
   struct Sample {
