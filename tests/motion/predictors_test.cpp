@@ -100,6 +100,21 @@ TEST(Predictors, TwinBeatingMotionFloor) {
   }
 }
 
+TEST(Predictors, PerAxisModelMeetsTheFloorToo) {
+  const Sequence s = twin_beating(20, 0.05, 5);
+  AutoregressiveSettings per_axis;
+  per_axis.cross_axes = false;
+  AutoregressivePredictor ar(per_axis);
+  HoldLastPredictor hold;
+  const PredictionScore a = score_predictor(ar, s.t, s.p, {}, s.p, 1.0 / 30, 10.0);
+  const PredictionScore h = score_predictor(hold, s.t, s.p, {}, s.p, 1.0 / 30, 10.0);
+  ASSERT_TRUE(a.residual_rms_mm && h.residual_rms_mm);
+  EXPECT_EQ(a.scored, h.scored);
+  EXPECT_LE(*a.residual_rms_mm, 0.5 * *h.residual_rms_mm);
+  EXPECT_EQ(ar.coefficients()(1, 0), 0.0);  // no cross-axis terms: A_1 is diagonal
+  EXPECT_NE(ar.coefficients()(0, 0), 0.0);
+}
+
 TEST(Predictors, DriftingPulsatileBeatFloor) {
   const Sequence s = drifting_beat(40, 2);
   const PredictionComparison c = compare_predictors(s.t, s.p, {}, s.p, 1.0 / 30, 10.0);
