@@ -47,6 +47,13 @@ void AutoregressivePredictor::observe(double t, const Eigen::Vector3d& position)
   }
   const long k = std::lround((t - t0_) / s_.sample_period_s);
   if (k <= last_index_) return;
+  const auto keep = static_cast<std::size_t>(std::lround(s_.window_s / s_.sample_period_s)) +
+                    static_cast<std::size_t>(s_.order);
+  if (static_cast<std::size_t>(k - last_index_) > keep) {  // lost for longer than a window: start afresh
+    *this = AutoregressivePredictor(s_);
+    observe(t, position);
+    return;
+  }
   // Bridge missed grid samples with the model (or the last sample before it is fitted).
   std::vector<Eigen::Vector3d> history;
   for (long gap = last_index_ + 1; gap < k; ++gap) {
@@ -60,8 +67,6 @@ void AutoregressivePredictor::observe(double t, const Eigen::Vector3d& position)
   }
   grid_.push_back({position, true});
   last_index_ = k;
-  const auto keep = static_cast<std::size_t>(std::lround(s_.window_s / s_.sample_period_s)) +
-                    static_cast<std::size_t>(s_.order);
   while (grid_.size() > keep) grid_.pop_front();
   if (static_cast<double>(grid_.size() - 1) * s_.sample_period_s >= s_.min_history_s) fit();
 }
@@ -138,6 +143,8 @@ Eigen::Vector3d AutoregressivePredictor::predict(double t) const {
   const double ahead =
       (t - (t0_ + static_cast<double>(last_index_) * s_.sample_period_s)) / s_.sample_period_s;
   if (!fitted_ || !(ahead > 0) || static_cast<int>(grid_.size()) < s_.order) return last;
+  // Further ahead than the window is long, the model knows no more than the window's mean.
+  if (ahead > static_cast<double>(grid_.size())) return mean_;
   const int steps = static_cast<int>(std::ceil(ahead - 1e-9));
   std::vector<Eigen::Vector3d> history;
   history.reserve(std::size_t(s_.order + steps));

@@ -140,6 +140,11 @@ TEST(Predictors, LatencyHorizonAndOcclusionAreBridged) {
   const PredictionScore sa = score_predictor(ar, s.t, s.p, valid, hidden_truth, 1.0 / 30, 10.0);
   const PredictionScore sh = score_predictor(hold, s.t, s.p, valid, hidden_truth, 1.0 / 30, 10.0);
   ASSERT_EQ(sa.scored, 15);
+  // Far ahead, or after a loss longer than the window, the model neither runs away nor stalls.
+  EXPECT_TRUE(ar.predict(1e9).allFinite());
+  ar.observe(1e6, Eigen::Vector3d(1, 2, 3));
+  EXPECT_FALSE(ar.ready());
+  EXPECT_TRUE(ar.predict(1e6 + 1.0 / 30).isApprox(Eigen::Vector3d(1, 2, 3)));
   std::printf("0.5 s occlusion: autoregressive %.3f mm, hold %.3f mm\n", *sa.residual_rms_mm,
               *sh.residual_rms_mm);
   EXPECT_LT(*sa.residual_rms_mm, 0.5 * *sh.residual_rms_mm);
