@@ -7,12 +7,11 @@
 //   x_n - m = sum_{i=1..p} A_i (x_{n-i} - m) + e_n,
 // x the 3-D position, m the mean of the window, A_i 3 by 3 (diagonal with cross_axes off: one
 // scalar AR per axis). The A_i are refitted at every observation by ridge-regularised least
-// squares over the last window_s seconds (a sliding-window covariance-method fit, as in linear
-// prediction of cardiac motion: Ortmaier et al., "Motion estimation in beating heart surgery",
-// IEEE TBME 2005). It needs no assumed rate or harmonic count, so it follows real rate
-// variability; the cross-axis terms let one axis's beat predict another's (on the recorded
-// in-vivo motion 0.79 of hold against 0.85 per axis, phantom 0.21 against 0.24). Predicting h
-// samples ahead iterates the recursion h times (fractional steps interpolate); samples missed on
+// squares over the last window_s seconds (the covariance method of linear prediction on a sliding
+// window: Makhoul, "Linear prediction: a tutorial review", Proc. IEEE 63(4), 1975). It needs no assumed rate
+// or harmonic count, so it follows real rate variability; the cross-axis terms let one axis's beat predict
+// another's (on the recorded in-vivo motion 0.79 of hold against 0.85 per axis, phantom 0.21 against 0.24).
+// Predicting h samples ahead iterates the recursion h times (fractional steps interpolate); samples missed on
 // the grid (occlusion) are bridged with the model's own prediction and never used in the fit.
 #pragma once
 
