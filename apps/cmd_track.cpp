@@ -20,6 +20,7 @@ struct TrackArgs {
   std::string mode, rig, left, right, stereo_video, seed, output;
   SceneArgs scene;
   bool dark = false;
+  std::string seed_file;  // ssd: many seeds, one U,V per line
 };
 
 vision::StereoSequence open_sequence(const TrackArgs& a) {
@@ -39,6 +40,77 @@ void check_size(const cv::Mat& img, const vision::StereoRig& rig, const vision::
                              std::to_string(img.cols) + "x" + std::to_string(img.rows) +
                              " px but the rig is " + std::to_string(rig.image_width) + "x" +
                              std::to_string(rig.image_height));
+}
+
+// "U,V" -> pixel; false when the text is not two numbers.
+bool parse_pixel(const std::string& text, Eigen::Vector2d& px) {
+  static const std::regex re("\\s*([-+0-9.eE]+)\\s*,\\s*([-+0-9.eE]+)\\s*");
+  std::smatch m;
+  if (!std::regex_match(text, m, re)) return false;
+  try {
+    px = Eigen::Vector2d(std::stod(m[1]), std::stod(m[2]));
+  } catch (const std::exception&) {
+    return false;
+  }
+  return px.allFinite();
+}
+
+// The ssd seeds with where each came from ("--seed U,V" or "FILE line N"), for messages.
+std::vector<std::pair<Eigen::Vector2d, std::string>> read_seeds(const TrackArgs& a) {
+  if (a.seed.empty() == a.seed_file.empty())
+    throw std::invalid_argument("track ssd: give exactly one of --seed U,V and --seed-file FILE");
+  std::vector<std::pair<Eigen::Vector2d, std::string>> seeds;
+  Eigen::Vector2d px;
+  if (!a.seed.empty()) {
+    if (!parse_pixel(a.seed, px))
+      throw std::invalid_argument("--seed '" + a.seed + "': expected U,V (a pixel of the first left image)");
+    seeds.emplace_back(px, "--seed " + a.seed);
+    return seeds;
+  }
+  std::ifstream in(a.seed_file);
+  if (!in) throw std::invalid_argument("--seed-file " + a.seed_file + ": cannot read the file");
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;  // blank lines and # comments
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const std::string where = a.seed_file + " line " + std::to_string(n);
+    if (!parse_pixel(line, px)) throw std::invalid_argument(where + ": '" + line + "': expected U,V (px)");
+    seeds.emplace_back(px, where);
+  }
+  if (seeds.empty()) throw std::invalid_argument("--seed-file " + a.seed_file + ": no U,V line in the file");
+  return seeds;
+}
+
+void track_ssd(const TrackArgs& a, const vision::StereoRig& rig, const vision::Rectifier& rect,
+               vision::StereoSequence& seq, std::ostream& out, int& frames, int& valid, int& total) {
+  const auto seeds = read_seeds(a);
+  std::vector<vision::SsdTracker> trackers;
+  trackers.reserve(seeds.size());
+  for (size_t i = 0; i < seeds.size(); ++i) trackers.emplace_back(rect);
+  cv::Mat left, right;
+  out << "frame,point,x,y,z,valid\n";
+  while (seq.next(left, right)) {
+    check_size(left, rig, seq);
+    for (size_t i = 0; i < trackers.size(); ++i) {
+      const vision::TrackedPoint* p = nullptr;
+      if (seq.frame() == 0) {
+        try {
+          p = &trackers[i].init(left, right, seeds[i].first);
+        } catch (const std::invalid_argument& e) {
+          throw std::invalid_argument(seeds[i].second + ": " + e.what());
+        }
+      } else {
+        p = &trackers[i].track(left, right);
+      }
+      out << seq.frame() << "," << i << "," << p->world.x() << "," << p->world.y() << "," << p->world.z() << ","
+          << (p->valid ? 1 : 0) << "\n";
+      valid += p->valid;
+      ++total;
+    }
+    ++frames;
+    std::cerr << "\rtrack ssd: frame " << seq.frame() << std::flush;
+  }
 }
 
 void run(const TrackArgs& a) {
@@ -78,24 +150,7 @@ void run(const TrackArgs& a) {
       std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
     }
   } else {
-    static const std::regex re("\\s*([-+0-9.eE]+)\\s*,\\s*([-+0-9.eE]+)\\s*");
-    std::smatch m;
-    if (!std::regex_match(a.seed, m, re))
-      throw std::invalid_argument("--seed '" + a.seed + "': expected U,V (a pixel of the first left image)");
-    const Eigen::Vector2d seed(std::stod(m[1]), std::stod(m[2]));
-    vision::SsdTracker tracker(rect);
-    out << "frame,x,y,z,valid\n";
-    while (seq.next(left, right)) {
-      check_size(left, rig, seq);
-      const vision::TrackedPoint& p =
-          seq.frame() == 0 ? tracker.init(left, right, seed) : tracker.track(left, right);
-      out << seq.frame() << "," << p.world.x() << "," << p.world.y() << "," << p.world.z() << ","
-          << (p.valid ? 1 : 0) << "\n";
-      valid += p.valid;
-      ++total;
-      ++frames;
-      std::cerr << "\rtrack ssd: frame " << seq.frame() << std::flush;
-    }
+    track_ssd(a, rig, rect, seq, out, frames, valid, total);
   }
   std::cerr << "\n";
   if (frames == 0) throw vision::ImageError(seq.describe() + ": no frames");
@@ -120,8 +175,10 @@ const Command command(42, [](CLI::App& root) {
       "        from the scene's dot layout projected through the rig on the first frame, then followed\n"
       "        with prediction and gating; stereo match along the scanline. CSV frame,node,x,y,z,valid\n"
       "        (node = the mesh's node id of the dot). A lost dot is valid=0, never guessed.\n"
-      "  ssd:  one point by 20x20 SSD correlation (paper 3.4) from --seed U,V, a pixel of the first left\n"
-      "        image as recorded (not rectified). CSV frame,x,y,z,valid.\n"
+      "  ssd:  points by 20x20 SSD correlation (paper 3.4) from --seed U,V, a pixel of the first left\n"
+      "        image as recorded (not rectified), or --seed-file FILE with one U,V per line (# comments).\n"
+      "        Drift-free: the first frame's template re-anchors every frame (Matthews et al. 2004).\n"
+      "        CSV frame,point,x,y,z,valid (point = the seed's index, from 0).\n"
       "Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png' --right 'right_%04d.png' -o "
       "tracks.csv");
   cmd->require_subcommand(1);
@@ -132,10 +189,10 @@ const Command command(42, [](CLI::App& root) {
     args->mode = "dots";
     run(*args);
   });
-  CLI::App* ssd = cmd->add_subcommand("ssd", "Track one point by SSD correlation");
+  CLI::App* ssd = cmd->add_subcommand("ssd", "Track points by SSD correlation");
   add_common(*ssd, *args);
-  ssd->add_option("--seed", args->seed, "U,V pixel of the first left image (original, not rectified)")
-      ->required();
+  ssd->add_option("--seed", args->seed, "U,V pixel of the first left image (original, not rectified)");
+  ssd->add_option("--seed-file", args->seed_file, "File of seeds, one U,V pixel per line ('312.5,240')");
   ssd->callback([args] {
     args->mode = "ssd";
     run(*args);

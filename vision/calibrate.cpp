@@ -122,160 +122,88 @@ double mean_epipolar_error(const StereoRig& rig, const std::vector<std::vector<c
   return n ? sum / static_cast<double>(n) : 0.0;
 }
 
-CalibrationResult calibrate_stereo(const std::vector<std::string>& left_files,
-                                   const std::vector<std::string>& right_files, const BoardSpec& board,
-                                   const CalibrationOptions& options) {
-  if (left_files.size() != right_files.size())
-    throw CalibrationError("calibration: " + std::to_string(left_files.size()) + " left images but " +
-                           std::to_string(right_files.size()) + " right images; they must pair up");
-  CalibrationResult result;
-  std::vector<std::vector<cv::Point2f>> pts_l, pts_r;
-  std::vector<size_t> view_of;  // index into result.views
-  cv::Size size;
-  for (size_t i = 0; i < left_files.size(); ++i) {
-    ViewReport view{left_files[i], right_files[i]};
-    const cv::Mat l = read_gray(left_files[i]), r = read_gray(right_files[i]);
-    if (size.empty()) size = l.size();
-    if (l.size() != size || r.size() != size)
-      throw CalibrationError(left_files[i] + " / " + right_files[i] +
-                             ": image size differs from the first pair's " + std::to_string(size.width) +
-                             "x" + std::to_string(size.height));
-    auto cl = detect_board(l, board), cr = detect_board(r, board);
-    view.detected = !cl.empty() && !cr.empty();
-    if (options.verbose)
-      std::cerr << "calibrate: view " << i + 1 << "/" << left_files.size()
-                << (view.detected ? " found" : " FAILED") << "\n";
-    if (view.detected) {
-      pts_l.push_back(std::move(cl));
-      pts_r.push_back(std::move(cr));
-      view_of.push_back(result.views.size());
-    }
-    result.views.push_back(view);
-  }
-  const auto too_few = [&](size_t n, const std::string& why) {
-    if (n < static_cast<size_t>(options.min_views))
-      throw CalibrationError("calibration: only " + std::to_string(n) + " valid views " + why +
-                             " (need at least " + std::to_string(options.min_views) + ")");
-  };
-  too_few(pts_l.size(), "with the board found in both images");
+namespace {
 
-  const std::vector<cv::Point3f> obj_one = board.object_points();
-  const auto mono = [&](const std::vector<std::vector<cv::Point2f>>& pts, cv::Mat& K, cv::Mat& D,
-                        std::vector<double>& errs) {
-    std::vector<std::vector<cv::Point3f>> obj(pts.size(), obj_one);
-    std::vector<cv::Mat> rv, tv;
-    K = cv::Mat();
-    D = cv::Mat();
-    const double rms =
-        cv::calibrateCamera(obj, pts, size, K, D, rv, tv, 0,
-                            cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
-    errs.resize(pts.size());
-    for (size_t v = 0; v < pts.size(); ++v) errs[v] = view_error(obj_one, pts[v], rv[v], tv[v], K, D);
-    return rms;
-  };
-  cv::Mat K1, D1, K2, D2;
-  std::vector<double> el, er;
-  mono(pts_l, K1, D1, el);
-  mono(pts_r, K2, D2, er);
-  // Drop outlier views (either camera), then calibrate again on the rest.
-  const double gate_l = std::max(0.3, options.outlier_factor * median(el));
-  const double gate_r = std::max(0.3, options.outlier_factor * median(er));
-  std::vector<std::vector<cv::Point2f>> keep_l, keep_r;
-  std::vector<size_t> keep_view;
-  for (size_t v = 0; v < pts_l.size(); ++v) {
-    ViewReport& rep = result.views[view_of[v]];
-    rep.error_left = el[v];
-    rep.error_right = er[v];
-    rep.dropped = el[v] > gate_l || er[v] > gate_r;
-    if (!rep.dropped) {
-      keep_l.push_back(pts_l[v]);
-      keep_r.push_back(pts_r[v]);
-      keep_view.push_back(view_of[v]);
-    }
+int model_flags(DistortionModel m) {
+  switch (m) {
+    case DistortionModel::rational:
+      return cv::CALIB_RATIONAL_MODEL;
+    case DistortionModel::thin_prism:
+      return cv::CALIB_RATIONAL_MODEL | cv::CALIB_THIN_PRISM_MODEL;
+    case DistortionModel::standard:
+      break;
   }
-  too_few(keep_l.size(), "after dropping outlier views");
-  if (keep_l.size() != pts_l.size()) {
-    result.rms_left = mono(keep_l, K1, D1, el);
-    result.rms_right = mono(keep_r, K2, D2, er);
-    for (size_t v = 0; v < keep_view.size(); ++v) {
-      result.views[keep_view[v]].error_left = el[v];
-      result.views[keep_view[v]].error_right = er[v];
-    }
-  } else {
-    std::vector<double> dummy;
-    result.rms_left = mono(keep_l, K1, D1, dummy);
-    result.rms_right = mono(keep_r, K2, D2, dummy);
+  return 0;
+}
+
+const cv::TermCriteria kTight(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-10);
+
+using Views = std::vector<std::vector<cv::Point2f>>;
+
+// cv::calibrateCamera on the views; per-view RMS into errs when given.
+double mono_calibrate(const std::vector<cv::Point3f>& obj_one, const Views& pts, cv::Size size, int flags,
+                      cv::Mat& K, cv::Mat& D, std::vector<double>* errs) {
+  const std::vector<std::vector<cv::Point3f>> obj(pts.size(), obj_one);
+  std::vector<cv::Mat> rv, tv;
+  K = cv::Mat();
+  D = cv::Mat();
+  const double rms = cv::calibrateCamera(obj, pts, size, K, D, rv, tv, flags, kTight);
+  if (errs) {
+    errs->resize(pts.size());
+    for (size_t v = 0; v < pts.size(); ++v) (*errs)[v] = view_error(obj_one, pts[v], rv[v], tv[v], K, D);
   }
-  // Stereo: start from the mono intrinsics and refine everything jointly.
-  std::vector<std::vector<cv::Point3f>> obj(keep_l.size(), obj_one);
-  cv::Mat R, T, E, F;
-  result.rms_stereo = cv::stereoCalibrate(
-      obj, keep_l, keep_r, K1, D1, K2, D2, size, R, T, E, F, cv::CALIB_USE_INTRINSIC_GUESS,
-      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-10));
-  StereoRig& rig = result.rig;
+  return rms;
+}
+
+StereoRig to_rig(cv::Size size, const cv::Mat& K1, const cv::Mat& D1, const cv::Mat& K2, const cv::Mat& D2,
+                 const cv::Mat& R, const cv::Mat& T) {
+  StereoRig rig;
   rig.image_width = size.width;
   rig.image_height = size.height;
   rig.left.K = to_eigen<3, 3>(K1);
-  rig.left.D = to_eigen<5, 1>(D1);
+  rig.left.D = detail::to_eigen_vector(D1);
   rig.right.K = to_eigen<3, 3>(K2);
-  rig.right.D = to_eigen<5, 1>(D2);
+  rig.right.D = detail::to_eigen_vector(D2);
   rig.R = to_eigen<3, 3>(R);
   rig.T = to_eigen<3, 1>(T);
-  validate_rig(rig, "calibration result");
-  result.views_used = static_cast<int>(keep_l.size());
-  result.epipolar_mean = mean_epipolar_error(rig, keep_l, keep_r);
-  return result;
+  return rig;
 }
 
-MonoCalibration calibrate_camera(const std::vector<std::string>& files, const BoardSpec& board,
-                                 const CalibrationOptions& options) {
-  MonoCalibration res;
-  std::vector<std::vector<cv::Point2f>> pts;
-  for (const auto& f : files) {
-    const cv::Mat img = read_gray(f);
-    if (res.size.empty()) res.size = img.size();
-    if (img.size() != res.size) throw CalibrationError(f + ": image size differs from the first image's");
-    auto c = detect_board(img, board);
-    if (c.empty())
-      res.failed.push_back(f);
-    else
-      pts.push_back(std::move(c));
+// Both strategies on one set of views: mono calibrations, the extrinsics with the intrinsics fixed
+// (`fixed`), and from there the joint refinement of everything (`joint`, when asked for).
+struct StereoSolve {
+  StereoRig fixed, joint;
+  double rms_left = 0, rms_right = 0, rms_fixed = 0, rms_joint = 0;
+};
+
+StereoSolve solve_stereo(const std::vector<cv::Point3f>& obj_one, const Views& pl, const Views& pr,
+                         cv::Size size, int flags, bool with_joint) {
+  StereoSolve s;
+  cv::Mat K1, D1, K2, D2, R, T, E, F;
+  s.rms_left = mono_calibrate(obj_one, pl, size, flags, K1, D1, nullptr);
+  s.rms_right = mono_calibrate(obj_one, pr, size, flags, K2, D2, nullptr);
+  const std::vector<std::vector<cv::Point3f>> obj(pl.size(), obj_one);
+  s.rms_fixed = cv::stereoCalibrate(obj, pl, pr, K1, D1, K2, D2, size, R, T, E, F,
+                                    cv::CALIB_FIX_INTRINSIC | flags, kTight);
+  s.fixed = to_rig(size, K1, D1, K2, D2, R, T);
+  if (with_joint) {
+    s.rms_joint = cv::stereoCalibrate(obj, pl, pr, K1, D1, K2, D2, size, R, T, E, F,
+                                      cv::CALIB_USE_INTRINSIC_GUESS | flags, kTight);
+    s.joint = to_rig(size, K1, D1, K2, D2, R, T);
   }
-  if (pts.size() < static_cast<size_t>(options.min_views))
-    throw CalibrationError("calibration: only " + std::to_string(pts.size()) +
-                           " valid views (need at least " + std::to_string(options.min_views) + ")");
-  const std::vector<std::vector<cv::Point3f>> obj(pts.size(), board.object_points());
-  cv::Mat K, D;
-  std::vector<cv::Mat> rv, tv;
-  res.rms =
-      cv::calibrateCamera(obj, pts, res.size, K, D, rv, tv, 0,
-                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-10));
-  for (size_t v = 0; v < pts.size(); ++v)
-    res.view_errors.push_back(view_error(obj[v], pts[v], rv[v], tv[v], K, D));
-  res.camera.K = to_eigen<3, 3>(K);
-  res.camera.D = to_eigen<5, 1>(D);
-  return res;
+  return s;
 }
 
-void set_world_from_board(StereoRig& rig, const std::string& left_file, const std::string& right_file,
-                          const BoardSpec& board) {
-  const cv::Mat l = read_gray(left_file), r = read_gray(right_file);
-  if (l.cols != rig.image_width || l.rows != rig.image_height || r.size() != l.size())
-    throw CalibrationError(left_file + ": world-frame image size disagrees with the rig");
-  const auto pl = detect_board(l, board), pr = detect_board(r, board);
-  if (pl.empty() || pr.empty())
-    throw CalibrationError(left_file + " / " + right_file +
-                           ": the world-frame board was not found in both images");
-  const auto obj = board.object_points();
-  // Pose from the left view, then refined over both views jointly by Gauss-Newton on the stereo
-  // reprojection error (numeric Jacobian; 6 unknowns).
-  cv::Mat rvec, tvec;
-  cv::solvePnP(obj, pl, to_cv(rig.left.K), to_cv(rig.left.D).reshape(1, 1), rvec, tvec, false,
-               cv::SOLVEPNP_ITERATIVE);
-  Eigen::Matrix<double, 6, 1> p;
-  for (int i = 0; i < 3; ++i) p(i) = rvec.at<double>(i), p(3 + i) = tvec.at<double>(i);
+// Board pose (left camera from board) fitted to both views by Gauss-Newton on the stereo
+// reprojection error, started from solvePnP on the left view. Returns the stereo RMS (px).
+double board_pose(const StereoRig& rig, const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& pl,
+                  const std::vector<cv::Point2f>& pr, Eigen::Matrix3d& R_lb, Eigen::Vector3d& t_lb) {
   const cv::Mat K1 = to_cv(rig.left.K), D1 = to_cv(rig.left.D).reshape(1, 1);
   const cv::Mat K2 = to_cv(rig.right.K), D2 = to_cv(rig.right.D).reshape(1, 1);
+  cv::Mat rvec, tvec;
+  cv::solvePnP(obj, pl, K1, D1, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+  Eigen::Matrix<double, 6, 1> p;
+  for (int i = 0; i < 3; ++i) p(i) = rvec.at<double>(i), p(3 + i) = tvec.at<double>(i);
   const auto residual = [&](const Eigen::Matrix<double, 6, 1>& q) {
     const cv::Mat rv = (cv::Mat_<double>(3, 1) << q(0), q(1), q(2));
     const cv::Mat tv = (cv::Mat_<double>(3, 1) << q(3), q(4), q(5));
@@ -311,8 +239,185 @@ void set_world_from_board(StereoRig& rig, const std::string& left_file, const st
   cv::Mat Rb;
   const cv::Mat rv_final = (cv::Mat_<double>(3, 1) << p(0), p(1), p(2));
   cv::Rodrigues(rv_final, Rb);
-  const Eigen::Matrix3d R_lb = to_eigen<3, 3>(Rb);  // left from board
-  const Eigen::Vector3d t_lb = p.tail<3>();
+  R_lb = to_eigen<3, 3>(Rb);
+  t_lb = p.tail<3>();
+  const Eigen::VectorXd r = residual(p);
+  // RMS over both views' points (each point contributes an x and a y residual).
+  return std::sqrt(r.squaredNorm() / (static_cast<double>(r.size()) / 2.0));
+}
+
+HeldOut held_out(const StereoRig& rig, const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& pl,
+                 const std::vector<cv::Point2f>& pr) {
+  HeldOut h;
+  h.epipolar = mean_epipolar_error(rig, {pl}, {pr});
+  Eigen::Matrix3d R;
+  Eigen::Vector3d t;
+  h.reprojection = board_pose(rig, obj, pl, pr, R, t);
+  return h;
+}
+
+}  // namespace
+
+DistortionModel parse_distortion_model(const std::string& text) {
+  if (text == "standard") return DistortionModel::standard;
+  if (text == "rational") return DistortionModel::rational;
+  if (text == "thin-prism") return DistortionModel::thin_prism;
+  throw CalibrationError("--model '" + text +
+                         "': expected standard (5 coefficients), rational (8) or thin-prism (12)");
+}
+
+CalibrationResult calibrate_stereo(const std::vector<std::string>& left_files,
+                                   const std::vector<std::string>& right_files, const BoardSpec& board,
+                                   const CalibrationOptions& options) {
+  if (left_files.size() != right_files.size())
+    throw CalibrationError("calibration: " + std::to_string(left_files.size()) + " left images but " +
+                           std::to_string(right_files.size()) + " right images; they must pair up");
+  CalibrationResult result;
+  Views pts_l, pts_r;
+  std::vector<size_t> view_of;  // index into result.views
+  cv::Size size;
+  for (size_t i = 0; i < left_files.size(); ++i) {
+    ViewReport view;
+    view.left = left_files[i];
+    view.right = right_files[i];
+    const cv::Mat l = read_gray(left_files[i]), r = read_gray(right_files[i]);
+    if (size.empty()) size = l.size();
+    if (l.size() != size || r.size() != size)
+      throw CalibrationError(left_files[i] + " / " + right_files[i] +
+                             ": image size differs from the first pair's " + std::to_string(size.width) +
+                             "x" + std::to_string(size.height));
+    auto cl = detect_board(l, board), cr = detect_board(r, board);
+    view.detected = !cl.empty() && !cr.empty();
+    if (options.verbose)
+      std::cerr << "calibrate: view " << i + 1 << "/" << left_files.size()
+                << (view.detected ? " found" : " FAILED") << "\n";
+    if (view.detected) {
+      pts_l.push_back(std::move(cl));
+      pts_r.push_back(std::move(cr));
+      view_of.push_back(result.views.size());
+    }
+    result.views.push_back(view);
+  }
+  const auto too_few = [&](size_t n, const std::string& why) {
+    if (n < static_cast<size_t>(options.min_views))
+      throw CalibrationError("calibration: only " + std::to_string(n) + " valid views " + why +
+                             " (need at least " + std::to_string(options.min_views) + ")");
+  };
+  too_few(pts_l.size(), "with the board found in both images");
+
+  const std::vector<cv::Point3f> obj_one = board.object_points();
+  const int flags = model_flags(options.model);
+  cv::Mat K1, D1, K2, D2;
+  std::vector<double> el, er;
+  mono_calibrate(obj_one, pts_l, size, flags, K1, D1, &el);
+  mono_calibrate(obj_one, pts_r, size, flags, K2, D2, &er);
+  // Drop outlier views (either camera), then calibrate again on the rest.
+  const double gate_l = std::max(0.3, options.outlier_factor * median(el));
+  const double gate_r = std::max(0.3, options.outlier_factor * median(er));
+  Views keep_l, keep_r;
+  std::vector<size_t> keep_view;
+  for (size_t v = 0; v < pts_l.size(); ++v) {
+    ViewReport& rep = result.views[view_of[v]];
+    rep.error_left = el[v];
+    rep.error_right = er[v];
+    rep.dropped = el[v] > gate_l || er[v] > gate_r;
+    if (!rep.dropped) {
+      keep_l.push_back(pts_l[v]);
+      keep_r.push_back(pts_r[v]);
+      keep_view.push_back(view_of[v]);
+    }
+  }
+  too_few(keep_l.size(), "after dropping outlier views");
+  if (keep_l.size() != pts_l.size()) {
+    mono_calibrate(obj_one, keep_l, size, flags, K1, D1, &el);
+    mono_calibrate(obj_one, keep_r, size, flags, K2, D2, &er);
+    for (size_t v = 0; v < keep_view.size(); ++v) {
+      result.views[keep_view[v]].error_left = el[v];
+      result.views[keep_view[v]].error_right = er[v];
+    }
+  }
+  const StereoSolve all = solve_stereo(obj_one, keep_l, keep_r, size, flags, true);
+  result.rms_left = all.rms_left;
+  result.rms_right = all.rms_right;
+  // Leave one view out: both strategies without view v, judged on view v.
+  if (options.leave_one_out && keep_l.size() > 3) {  // three views still calibrate a camera
+    double ef = 0, rf = 0, ej = 0, rj = 0;
+    for (size_t v = 0; v < keep_l.size(); ++v) {
+      Views tl = keep_l, tr = keep_r;
+      tl.erase(tl.begin() + static_cast<long>(v));
+      tr.erase(tr.begin() + static_cast<long>(v));
+      const StereoSolve fold = solve_stereo(obj_one, tl, tr, size, flags, true);
+      ViewReport& rep = result.views[keep_view[v]];
+      rep.fixed = held_out(fold.fixed, obj_one, keep_l[v], keep_r[v]);
+      rep.joint = held_out(fold.joint, obj_one, keep_l[v], keep_r[v]);
+      ef += rep.fixed.epipolar, rf += rep.fixed.reprojection;
+      ej += rep.joint.epipolar, rj += rep.joint.reprojection;
+      if (options.verbose) std::cerr << "calibrate: held-out check " << v + 1 << "/" << keep_l.size() << "\n";
+    }
+    const double n = static_cast<double>(keep_l.size());
+    result.held_out_fixed = {ef / n, rf / n};
+    result.held_out_joint = {ej / n, rj / n};
+    // The joint refinement frees 18 more parameters; keep it only when it predicts unseen views
+    // better on both measures.
+    result.joint = ej < ef && rj < rf;
+  }
+  result.rig = result.joint ? all.joint : all.fixed;
+  result.rms_stereo = result.joint ? all.rms_joint : all.rms_fixed;
+  validate_rig(result.rig, "calibration result");
+  result.views_used = static_cast<int>(keep_l.size());
+  result.epipolar_mean = mean_epipolar_error(result.rig, keep_l, keep_r);
+  return result;
+}
+
+MonoCalibration calibrate_camera(const std::vector<std::string>& files, const BoardSpec& board,
+                                 const CalibrationOptions& options) {
+  MonoCalibration res;
+  std::vector<std::vector<cv::Point2f>> pts;
+  for (const auto& f : files) {
+    const cv::Mat img = read_gray(f);
+    if (res.size.empty()) res.size = img.size();
+    if (img.size() != res.size) throw CalibrationError(f + ": image size differs from the first image's");
+    auto c = detect_board(img, board);
+    if (c.empty())
+      res.failed.push_back(f);
+    else
+      pts.push_back(std::move(c));
+  }
+  if (pts.size() < static_cast<size_t>(options.min_views))
+    throw CalibrationError("calibration: only " + std::to_string(pts.size()) +
+                           " valid views (need at least " + std::to_string(options.min_views) + ")");
+  const std::vector<cv::Point3f> obj_one = board.object_points();
+  const int flags = model_flags(options.model);
+  cv::Mat K, D;
+  res.rms = mono_calibrate(obj_one, pts, res.size, flags, K, D, &res.view_errors);
+  res.camera.K = to_eigen<3, 3>(K);
+  res.camera.D = detail::to_eigen_vector(D);
+  // Held out: calibrated without view v, the board pose fitted to v alone (solvePnP), its RMS.
+  if (options.leave_one_out && pts.size() > 3)
+    for (size_t v = 0; v < pts.size(); ++v) {
+      Views train = pts;
+      train.erase(train.begin() + static_cast<long>(v));
+      cv::Mat Kv, Dv, rvec, tvec;
+      mono_calibrate(obj_one, train, res.size, flags, Kv, Dv, nullptr);
+      cv::solvePnP(obj_one, pts[v], Kv, Dv, rvec, tvec, false, cv::SOLVEPNP_ITERATIVE);
+      res.held_out.push_back(view_error(obj_one, pts[v], rvec, tvec, Kv, Dv));
+    }
+  return res;
+}
+
+void set_world_from_board(StereoRig& rig, const std::string& left_file, const std::string& right_file,
+                          const BoardSpec& board) {
+  const cv::Mat l = read_gray(left_file), r = read_gray(right_file);
+  if (l.cols != rig.image_width || l.rows != rig.image_height || r.size() != l.size())
+    throw CalibrationError(left_file + ": world-frame image size disagrees with the rig");
+  const auto pl = detect_board(l, board), pr = detect_board(r, board);
+  if (pl.empty() || pr.empty())
+    throw CalibrationError(left_file + " / " + right_file +
+                           ": the world-frame board was not found in both images");
+  const auto obj = board.object_points();
+  Eigen::Matrix3d R_lb;  // left from board
+  Eigen::Vector3d t_lb;
+  board_pose(rig, obj, pl, pr, R_lb, t_lb);
   // World = board frame turned so z points towards the cameras (OpenCV boards have z into the
   // board), origin at the board centre.
   const Eigen::Matrix3d flip = Eigen::Vector3d(1, -1, -1).asDiagonal();

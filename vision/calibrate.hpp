@@ -1,12 +1,16 @@
 // vision/calibrate.hpp
 // Stereo calibration from pairs of board images (Zhang's method as in cv::calibrateCamera, then
 // cv::stereoCalibrate): detection with sub-pixel corners, mono calibration per camera, per-view
-// reprojection errors with outlier views dropped, a final stereo refinement, and the mean
-// epipolar error. Optionally a world frame from one more pair with the board in the membrane plane.
+// reprojection errors with outlier views dropped, then the stereo extrinsics with the intrinsics
+// fixed. The joint refinement (intrinsics free) is kept only when a leave-one-view-out check says it
+// predicts held-out views better: each view in turn is left out, both strategies are calibrated on
+// the rest, and the left-out view's epipolar and reprojection errors are measured. Optionally a
+// world frame from one more pair with the board in the membrane plane.
 #pragma once
 
 #include <opencv2/core.hpp>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,10 +38,25 @@ struct BoardSpec {
 // Board points in one image; empty when not found.
 std::vector<cv::Point2f> detect_board(const cv::Mat& gray, const BoardSpec& board);
 
+// OpenCV's distortion models that calibration estimates: 5 (k1 k2 p1 p2 k3), 8 (CALIB_RATIONAL_MODEL)
+// or 12 coefficients (CALIB_RATIONAL_MODEL | CALIB_THIN_PRISM_MODEL). The tilted 14-coefficient
+// model can be loaded from a rig file but is not calibrated here.
+enum class DistortionModel { standard, rational, thin_prism };
+// "standard" | "rational" | "thin-prism"; throws CalibrationError.
+DistortionModel parse_distortion_model(const std::string& text);
+
 struct CalibrationOptions {
+  DistortionModel model = DistortionModel::standard;
+  bool leave_one_out = true;    // the held-out check (and the choice of the joint refinement)
   int min_views = 5;            // fewer valid views than this is an error
   double outlier_factor = 3.0;  // a view whose error exceeds factor * median (and 0.3 px) is dropped
   bool verbose = false;         // progress on stderr
+};
+
+// What a calibration without one view predicts for that view (px). NaN when not measured.
+struct HeldOut {
+  double epipolar = std::numeric_limits<double>::quiet_NaN();  // mean distance to the epipolar lines
+  double reprojection = std::numeric_limits<double>::quiet_NaN();  // RMS, board pose from both views
 };
 
 struct ViewReport {
@@ -46,6 +65,7 @@ struct ViewReport {
   bool dropped = false;   // an outlier, excluded from the final solve
   double error_left = 0;  // RMS reprojection error of the view, mono calibration (px)
   double error_right = 0;
+  HeldOut fixed, joint;  // leave-one-view-out: intrinsics fixed, and the joint refinement
 };
 
 struct CalibrationResult {
@@ -55,6 +75,8 @@ struct CalibrationResult {
   double rms_stereo = 0;               // cv::stereoCalibrate RMS (px)
   double epipolar_mean = 0;            // mean distance of points to their epipolar lines (px)
   int views_used = 0;
+  bool joint = false;  // the joint refinement was kept (the held-out check said it helps)
+  HeldOut held_out_fixed, held_out_joint;  // means over the used views; NaN without the check
 };
 
 struct MonoCalibration {
@@ -62,10 +84,11 @@ struct MonoCalibration {
   cv::Size size;
   double rms = 0;                   // px
   std::vector<double> view_errors;  // px, per used view
+  std::vector<double> held_out;     // px, per used view: RMS with the camera calibrated without it
   std::vector<std::string> failed;  // files where the board was not found
 };
 
-// One camera from board images (cv::calibrateCamera, 5 distortion coefficients). Throws
+// One camera from board images (cv::calibrateCamera, options.model). Throws
 // CalibrationError when fewer than options.min_views views are usable.
 MonoCalibration calibrate_camera(const std::vector<std::string>& files, const BoardSpec& board,
                                  const CalibrationOptions& options = {});

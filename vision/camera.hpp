@@ -1,6 +1,7 @@
 // vision/camera.hpp
-// Pinhole projection with OpenCV's 5-coefficient distortion (Brown-Conrady: k1 k2 p1 p2 k3), the
-// model cv::projectPoints uses, and the rig's frame changes. Allocation-free; for single points.
+// Pinhole projection with every OpenCV distortion model (the one cv::projectPoints and
+// cv::undistortPoints use: 4, 5, 8, 12 or 14 coefficients), and the rig's frame changes.
+// Allocation-free; for single points.
 #pragma once
 
 #include <Eigen/Core>
@@ -9,8 +10,19 @@
 
 namespace beatsim::vision {
 
-// x_cam: a point in the camera frame (mm, z > 0). Returns the distorted pixel (OpenCV model:
-// x' = x/z, r^2 = x'^2 + y'^2, x'' = x'(1 + k1 r^2 + k2 r^4 + k3 r^6) + 2 p1 x'y' + p2 (r^2 + 2x'^2), ...).
+// Normalised undistorted (x/z, y/z) -> normalised distorted image point, OpenCV's model
+// (calib3d docs, "Detailed description"): r^2 = x^2 + y^2,
+//   x'' = x (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6)
+//         + 2 p1 x y + p2 (r^2 + 2 x^2) + s1 r^2 + s2 r^4,   (y'' likewise with p1, p2 swapped, s3, s4)
+// then the tilted-sensor projection of tau_x, tau_y (cv::detail::computeTiltProjectionMatrix).
+// Missing coefficients are zero.
+Eigen::Vector2d apply_distortion(const Eigen::VectorXd& D, const Eigen::Vector2d& undistorted);
+
+// The inverse, by OpenCV's fixed-point scheme (cv::undistortPoints) run to convergence (1e-14)
+// instead of OpenCV's default 5 iterations.
+Eigen::Vector2d remove_distortion(const Eigen::VectorXd& D, const Eigen::Vector2d& distorted);
+
+// x_cam: a point in the camera frame (mm, z > 0). Returns the distorted pixel.
 Eigen::Vector2d project(const Camera& camera, const Eigen::Vector3d& x_cam);
 
 // World (mm) to the left / right camera frames of a rig.

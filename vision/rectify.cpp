@@ -74,23 +74,13 @@ cv::Rect Rectifier::rectify_roi(Side side, const cv::Mat& image, cv::Rect roi, c
 
 Eigen::Vector2d Rectifier::to_rectified(Side side, const Eigen::Vector2d& original) const {
   const Camera& cam = side == Side::left ? rig_.left : rig_.right;
-  // The same as cv::undistortPoints(pt, K, D, R1, P1), written out so the hot path does not allocate:
-  // iterative inversion of the distortion (OpenCV's fixed-point scheme), then R and P.
+  // The same as cv::undistortPoints(pt, K, D, R1, P1) with the full distortion model, written out
+  // so the hot path does not allocate.
   const auto& K = cam.K;
-  const auto& D = cam.D;
   const double y0 = (original.y() - K(1, 2)) / K(1, 1);
   const double x0 = (original.x() - K(0, 2) - K(0, 1) * y0) / K(0, 0);
-  double x = x0, y = y0;
-  for (int it = 0; it < 50; ++it) {
-    const double px = x, py = y;
-    const double r2 = x * x + y * y;
-    const double icdist = 1 / (1 + r2 * (D(0) + r2 * (D(1) + r2 * D(4))));
-    const double dx = 2 * D(2) * x * y + D(3) * (r2 + 2 * x * x);
-    const double dy = D(2) * (r2 + 2 * y * y) + 2 * D(3) * x * y;
-    x = (x0 - dx) * icdist;
-    y = (y0 - dy) * icdist;
-    if (std::abs(x - px) + std::abs(y - py) < 1e-14) break;
-  }
+  const Eigen::Vector2d n = remove_distortion(cam.D, {x0, y0});
+  const double x = n.x(), y = n.y();
   const Eigen::Vector3d ray = (side == Side::left ? R1_ : R2_) * Eigen::Vector3d(x, y, 1);
   const cv::Mat& P = side == Side::left ? geometry_.P1 : geometry_.P2;
   const double u = ray.x() / ray.z(), v = ray.y() / ray.z();

@@ -3,7 +3,7 @@
 // CALIB_ZERO_DISPARITY so both rectified cameras share cx, cy) and fixed-point CV_16SC2 lookup
 // tables from cv::initUndistortRectifyMap, applied to every frame with bilinear cv::remap.
 // Single points go original -> rectified with cv::undistortPoints(R1, P1) and back by re-projecting
-// the rectified ray through R1^T and the distortion model.
+// the rectified ray through R1^T and the distortion model (every OpenCV model, vision/camera.hpp).
 #pragma once
 
 #include <opencv2/core.hpp>

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "vision/detail/cv_eigen.hpp"
+#include "vision/detail/rig_io.hpp"
 
 namespace beatsim::vision {
 namespace {
@@ -50,6 +51,9 @@ void check_camera(const Camera& cam, const std::string& origin, const std::strin
   if (width > 0 && height > 0 &&
       !(K(0, 2) > -width && K(0, 2) < 2.0 * width && K(1, 2) > -height && K(1, 2) < 2.0 * height))
     fail(origin, kkey, "principal point lies far outside the image");
+  if (!is_distortion_count(cam.D.size()))
+    fail(origin, dkey,
+         "has " + std::to_string(cam.D.size()) + " coefficients; OpenCV's models have 4, 5, 8, 12 or 14");
   if (!all_finite(cam.D)) fail(origin, dkey, "has a non-finite entry");
 }
 
@@ -77,12 +81,40 @@ cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const s
 using detail::to_cv;
 using detail::to_eigen;
 
+// A distortion vector stored as 1xN or Nx1, N one of OpenCV's model sizes.
+Eigen::VectorXd distortion_from(const cv::FileNode& node, const std::string& origin, const std::string& key) {
+  if (!node.isMap() && !node.isSeq()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
+  cv::Mat m;
+  try {
+    node >> m;
+  } catch (const cv::Exception& e) {
+    fail(origin, key, std::string("cannot be read as a matrix: ") + e.what());
+  }
+  if (m.empty() || m.channels() != 1 || (m.rows != 1 && m.cols != 1))
+    fail(origin, key, "must be a 1xN or Nx1 matrix with N = 4, 5, 8, 12 or 14");
+  const auto n = static_cast<Eigen::Index>(m.total());
+  if (!is_distortion_count(n))
+    fail(origin, key, "has " + std::to_string(n) + " coefficients; OpenCV's models have 4, 5, 8, 12 or 14");
+  cv::Mat d;
+  m.reshape(1, static_cast<int>(n)).convertTo(d, CV_64F);
+  Eigen::VectorXd D(n);
+  for (Eigen::Index i = 0; i < n; ++i) D(i) = d.at<double>(static_cast<int>(i));
+  return D;
+}
+
 int read_int(const cv::FileNode& node, const std::string& origin, const std::string& key) {
   if (!node.isInt()) fail(origin, key, "must be an integer");
   return static_cast<int>(node);
 }
 
 }  // namespace
+
+bool is_distortion_count(Eigen::Index n) { return n == 4 || n == 5 || n == 8 || n == 12 || n == 14; }
+
+Eigen::VectorXd detail::read_distortion(const cv::FileNode& node, const std::string& origin,
+                                        const std::string& key) {
+  return distortion_from(node, origin, key);
+}
 
 void validate_rig(const StereoRig& rig, const std::string& origin) {
   if (rig.image_width <= 0) fail(origin, "image_width", "must be positive");
@@ -118,9 +150,9 @@ StereoRig read_rig(const std::filesystem::path& file) {
   rig.image_width = read_int(root["image_width"], origin, "image_width");
   rig.image_height = read_int(root["image_height"], origin, "image_height");
   rig.left.K = to_eigen<3, 3>(read_matrix(root["K1"], origin, "K1", 3, 3));
-  rig.left.D = to_eigen<5, 1>(read_matrix(root["D1"], origin, "D1", 5, 1));
+  rig.left.D = distortion_from(root["D1"], origin, "D1");
   rig.right.K = to_eigen<3, 3>(read_matrix(root["K2"], origin, "K2", 3, 3));
-  rig.right.D = to_eigen<5, 1>(read_matrix(root["D2"], origin, "D2", 5, 1));
+  rig.right.D = distortion_from(root["D2"], origin, "D2");
   rig.R = to_eigen<3, 3>(read_matrix(root["R"], origin, "R", 3, 3));
   rig.T = to_eigen<3, 1>(read_matrix(root["T"], origin, "T", 3, 1));
   rig.R_wl = to_eigen<3, 3>(read_matrix(root["R_wl"], origin, "R_wl", 3, 3));

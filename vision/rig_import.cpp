@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "vision/detail/rig_io.hpp"
+
 namespace beatsim::vision {
 namespace {
 
@@ -30,6 +32,12 @@ Eigen::Matrix<double, R, C> read(const cv::FileStorage& fs, const std::string& o
   return e;
 }
 
+Eigen::VectorXd distortion(const cv::FileStorage& fs, const std::string& origin, const std::string& key) {
+  const cv::FileNode node = fs[key];
+  if (node.empty() || node.isNone()) throw RigError(origin + ": key '" + key + "': is missing");
+  return detail::read_distortion(node, origin, key);
+}
+
 }  // namespace
 
 StereoRig import_m1d1_rig(const std::filesystem::path& file, int image_width, int image_height) {
@@ -46,9 +54,9 @@ StereoRig import_m1d1_rig(const std::filesystem::path& file, int image_width, in
   rig.image_width = image_width;
   rig.image_height = image_height;
   rig.left.K = read<3, 3>(fs, origin, "M1");
-  rig.left.D = read<5, 1>(fs, origin, "D1");
+  rig.left.D = distortion(fs, origin, "D1");
   rig.right.K = read<3, 3>(fs, origin, "M2");
-  rig.right.D = read<5, 1>(fs, origin, "D2");
+  rig.right.D = distortion(fs, origin, "D2");
   rig.R = read<3, 3>(fs, origin, "R");
   rig.T = read<3, 1>(fs, origin, "T");
   validate_rig(rig, origin);

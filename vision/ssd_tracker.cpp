@@ -26,6 +26,36 @@ double variance(const cv::Mat& m) {
 
 }  // namespace
 
+bool lucas_kanade_refine(const cv::Mat& image, const cv::Mat& templ, Eigen::Vector2d& centre, bool x_only,
+                         double max_shift, double* residual) {
+  // Inverse compositional: the template's gradients and Hessian once, then p <- p - H^-1 sum g e.
+  cv::Mat t = templ - cv::mean(templ)[0], gx, gy, warp;
+  cv::Sobel(t, gx, CV_32F, 1, 0, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+  cv::Sobel(t, gy, CV_32F, 0, 1, 3, 1.0 / 8, 0, cv::BORDER_REPLICATE);
+  // The border rows and columns have one-sided gradients: leave them out.
+  const cv::Rect in(1, 1, t.cols - 2, t.rows - 2);
+  const double hxx = gx(in).dot(gx(in)), hyy = gy(in).dot(gy(in)), hxy = gx(in).dot(gy(in));
+  const double det = hxx * hyy - hxy * hxy;
+  if (!(hxx > 1e-6) || (!x_only && !(det > 1e-9 * hxx * hyy))) return false;
+  const Eigen::Vector2d start = centre;
+  const double n_var = static_cast<double>(t.total()) * std::max(variance(templ), 1e-6);
+  for (int it = 0; it < 30; ++it) {
+    cv::getRectSubPix(image, templ.size(),
+                      cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())), warp, CV_32F);
+    cv::Mat e = warp - cv::mean(warp)[0] - t;
+    const double bx = gx(in).dot(e(in)), by = gy(in).dot(e(in));
+    Eigen::Vector2d dp = x_only ? Eigen::Vector2d(bx / hxx, 0)
+                                : Eigen::Vector2d((hyy * bx - hxy * by) / det, (hxx * by - hxy * bx) / det);
+    centre -= dp;
+    if (!centre.allFinite() || (centre - start).norm() > max_shift) return false;
+    if (dp.norm() < 1e-4) {
+      if (residual) *residual = e(in).dot(e(in)) / n_var;
+      return true;
+    }
+  }
+  return false;
+}
+
 ScanlineMatch scanline_ssd(const cv::Mat& templ, const cv::Mat& strip, double strip_x0, cv::Mat& scores) {
   ScanlineMatch m;
   if (strip.rows != templ.rows || strip.cols < templ.cols + 2) return m;
@@ -97,9 +127,10 @@ const TrackedPoint& SsdTracker::init(const cv::Mat& left, const cv::Mat& right, 
   const int T = p_.template_size;
   if (!seed.allFinite() || seed.x() < T || seed.y() < T || seed.x() > left.cols - T ||
       seed.y() > left.rows - T)
-    throw std::invalid_argument("--seed " + std::to_string(seed.x()) + "," + std::to_string(seed.y()) +
-                                ": must lie at least one template (" + std::to_string(T) +
-                                " px) inside the image");
+    throw std::invalid_argument("seed (" + std::to_string(seed.x()) + ", " + std::to_string(seed.y()) +
+                                ") must lie at least one template (" + std::to_string(T) +
+                                " px) inside the " + std::to_string(left.cols) + "x" +
+                                std::to_string(left.rows) + " image");
   pos_ = seed;
   vel_.setZero();
   have_disparity_ = false;
@@ -124,19 +155,24 @@ const TrackedPoint& SsdTracker::track(const cv::Mat& left, const cv::Mat& right)
     result_ = TrackedPoint{};
     return result_;
   }
-  // Drift guard: re-align the first template near the new position.
-  Eigen::Vector2d p_first;
+  // Drift correction: align the first template from the current template's answer.
+  Eigen::Vector2d p_first = p_cur;
   double res_first = 0;
-  Eigen::Vector2d next = p_cur;
-  if (search_left(left, first_, p_cur, 3, p_first, res_first) &&
-      (p_first - p_cur).norm() <= p_.drift_tolerance && res_first <= p_.max_residual)
-    next = p_first;
+  const bool corrected = lucas_kanade_refine(left, first_, p_first, false, p_.drift_tolerance, &res_first) &&
+                         res_first <= p_.max_residual;
+  Eigen::Vector2d next = p_first;
+  if (!corrected) {
+    // No update of the template; the current one gives the position of this frame.
+    next = p_cur;
+    lucas_kanade_refine(left, templ_, next, false, 1.0);
+  }
   vel_ = next - pos_;
   pos_ = next;
-  // Refresh the template at the (drift-corrected) position every frame.
-  cv::getRectSubPix(left, templ_.size(),
-                    cv::Point2f(static_cast<float>(pos_.x()), static_cast<float>(pos_.y())), templ_, CV_32F);
-  refreshed_ = true;
+  if (corrected) {
+    cv::getRectSubPix(left, templ_.size(), cv::Point2f(static_cast<float>(pos_.x()), static_cast<float>(pos_.y())),
+                      templ_, CV_32F);
+    refreshed_ = true;
+  }
   stereo(left, right, false);
   return result_;
 }
@@ -178,7 +214,14 @@ void SsdTracker::stereo(const cv::Mat& left, const cv::Mat& right, bool first) {
   const double strip_first_centre = cx - (width - 1) / 2.0 + half;
   const ScanlineMatch m = scanline_ssd(rect_templ_, strip_f_, strip_first_centre, scores_);
   if (!m.valid || m.sharpness < p_.min_sharpness || m.residual > p_.max_residual) return;
-  const Eigen::Vector2d pr(m.x_right, pl.y());
+  // Lucas-Kanade along the row from the parabola peak, on the rectified right block around it.
+  Eigen::Vector2d pr(m.x_right, pl.y());
+  const cv::Rect rblk(static_cast<int>(std::floor(pr.x())) - margin, static_cast<int>(std::floor(pr.y())) - margin,
+                      2 * margin + 1, 2 * margin + 1);
+  if (rect_.rectify_roi(Side::right, right, rblk, right_patch_) == rblk) {
+    Eigen::Vector2d local(pr.x() - rblk.x, pr.y() - rblk.y);
+    if (lucas_kanade_refine(right_patch_, rect_templ_, local, true, 1.0)) pr.x() = local.x() + rblk.x;
+  }
   const Triangulated tri = triangulate(rect_, pl, pr);
   if (!tri.valid) return;
   disparity_ = pl.x() - pr.x();

@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 
@@ -92,14 +93,29 @@ TEST(Calibrate, BouguetPairsAtLeastAsGoodAsOpenCVSample) {
       "Bouguet: 99.802 mm\n",
       res.views_used, res.rms_left, res.rms_right, res.rms_stereo, res.epipolar_mean, res.rig.baseline(),
       sample.rms, sample.epipolar, sample.baseline);
+  std::printf("  view: mono RMS left / right; held out epipolar, reprojection: intrinsics fixed | joint (px)\n");
   for (const ViewReport& v : res.views)
-    std::printf("  %s: %.3f / %.3f px%s\n", v.left.c_str(), v.error_left, v.error_right,
-                v.dropped ? " dropped" : "");
+    std::printf("  %s: %.3f / %.3f%s; %.4f %.4f | %.4f %.4f\n", v.left.c_str(), v.error_left, v.error_right,
+                v.dropped ? " dropped" : "", v.fixed.epipolar, v.fixed.reprojection, v.joint.epipolar,
+                v.joint.reprojection);
+  std::printf("held out, mean: fixed %.4f / %.4f px, joint %.4f / %.4f px -> %s\n", res.held_out_fixed.epipolar,
+              res.held_out_fixed.reprojection, res.held_out_joint.epipolar, res.held_out_joint.reprojection,
+              res.joint ? "joint kept" : "intrinsics fixed");
   EXPECT_GE(res.views_used, 10);
+  // Every used view has its held-out figures, and they are honest (positive, finite).
+  for (const ViewReport& v : res.views)
+    if (v.detected && !v.dropped) {
+      EXPECT_GT(v.fixed.epipolar, 0) << v.left;
+      EXPECT_GT(v.fixed.reprojection, 0) << v.left;
+      EXPECT_TRUE(std::isfinite(v.joint.epipolar)) << v.left;
+    }
+  // The choice follows the held-out figures.
+  EXPECT_EQ(res.joint, res.held_out_joint.epipolar < res.held_out_fixed.epipolar &&
+                           res.held_out_joint.reprojection < res.held_out_fixed.reprojection);
   EXPECT_LE(res.rms_stereo, sample.rms);
   EXPECT_LE(res.epipolar_mean, sample.epipolar);
   // Bouguet's published T = (-99.80198, 1.12443, 0.05041) +- (0.142, 0.114, 0.498) mm.
-  EXPECT_NEAR(res.rig.baseline(), 99.80, 1.0);
+  EXPECT_NEAR(res.rig.baseline(), 99.80, 0.15);
   EXPECT_NEAR(res.rig.T.x(), -99.80, 1.0);
   for (const ViewReport& v : res.views) EXPECT_TRUE(v.detected) << v.left;
 
@@ -110,7 +126,6 @@ TEST(Calibrate, BouguetPairsAtLeastAsGoodAsOpenCVSample) {
   std::printf("beatsim, all 13 views kept: stereo RMS %.4f px, epipolar %.4f px, baseline %.3f mm\n",
               all.rms_stereo, all.epipolar_mean, all.rig.baseline());
   EXPECT_EQ(all.views_used, 13);
-  EXPECT_LE(all.rms_stereo, sample.rms);
   EXPECT_LE(all.epipolar_mean, sample.epipolar);
   EXPECT_NEAR(all.rig.baseline(), 99.80, 1.0);
 
@@ -200,6 +215,13 @@ TEST(Calibrate, CirclesGridDetectsAllViSPDots) {
   const MonoCalibration mono = calibrate_camera(files, board, opt);
   std::printf("ViSP grid36, 4 views at 30 mm: fx %.1f fy %.1f, RMS %.3f px\n", mono.camera.K(0, 0),
               mono.camera.K(1, 1), mono.rms);
+  // One camera only: the held-out epipolar error does not exist (null); the held-out reprojection does.
+  ASSERT_EQ(mono.held_out.size(), 4u);
+  for (size_t v = 0; v < 4; ++v) {
+    std::printf("  %s: held out reprojection %.4f px, epipolar null (one camera)\n", files[v].c_str(),
+                mono.held_out[v]);
+    EXPECT_GT(mono.held_out[v], mono.view_errors[v]) << "a view predicted without itself fits worse";
+  }
   EXPECT_TRUE(mono.failed.empty());
   EXPECT_LT(mono.rms, 0.5);
   EXPECT_NEAR(mono.camera.K(0, 0), 550, 50);

@@ -136,6 +136,32 @@ TEST(Cli, TrackBadInputIsExitTwoWithAReason) {
   EXPECT_NE(res.err.find("--seed"), std::string::npos) << res.err;
 }
 
+// Bad seed files: each a clear message naming the file (and line), exit 2.
+TEST(Cli, TrackSsdBadSeedFileIsExitTwoWithAReason) {
+  const auto dir = test::scratch_dir("cli_seeds");
+  write_rig(test_render::membrane_rig(), dir / "rig.yaml");
+  const cv::Mat img(480, 640, CV_8U, cv::Scalar(40));
+  cv::imwrite((dir / "l_0000.png").string(), img);
+  cv::imwrite((dir / "r_0000.png").string(), img);
+  const std::string common = " --rig '" + (dir / "rig.yaml").string() + "' --left '" +
+                             (dir / "l_%04d.png").string() + "' --right '" + (dir / "r_%04d.png").string() +
+                             "' -o '" + (dir / "t.csv").string() + "'";
+  const auto expect_error = [&](const std::string& args, const std::vector<std::string>& needles) {
+    const auto res = run_beatsim("track ssd" + args + common);
+    EXPECT_EQ(res.exit_code, 2) << args;
+    for (const auto& n : needles) EXPECT_NE(res.err.find(n), std::string::npos) << args << ": " << res.err;
+  };
+  std::ofstream(dir / "garbled.txt") << "320,240\n12;40\n";
+  std::ofstream(dir / "outside.txt") << "320,240\n\n5,5\n";
+  std::ofstream(dir / "empty.txt") << "# nothing\n";
+  expect_error(" --seed-file '" + (dir / "garbled.txt").string() + "'", {"garbled.txt line 2", "12;40"});
+  expect_error(" --seed-file '" + (dir / "outside.txt").string() + "'", {"outside.txt line 3", "inside"});
+  expect_error(" --seed-file '" + (dir / "empty.txt").string() + "'", {"empty.txt", "no U,V"});
+  expect_error(" --seed-file '" + (dir / "missing.txt").string() + "'", {"missing.txt", "cannot read"});
+  expect_error(" --seed 320,240 --seed-file '" + (dir / "empty.txt").string() + "'", {"exactly one"});
+  expect_error("", {"exactly one"});
+}
+
 TEST(Cli, CalibrateBouguetAndTooFewViews) {
   BEATSIM_REQUIRE_DATA("opencv_bouguet_stereo_chessboard");
   const auto data = test::data_dir() / "opencv_bouguet_stereo_chessboard";
@@ -168,13 +194,23 @@ TEST(Cli, SurgTStereoVideoSsd) {
   auto res = run_beatsim("rig import '" + (data / "calibration.yaml").string() + "' --size 1280x1024 -o '" +
                          (dir / "rig.yaml").string() + "'");
   ASSERT_EQ(res.exit_code, 0) << res.err;
-  res =
-      run_beatsim("track ssd --rig '" + (dir / "rig.yaml").string() + "' --stereo-video '" +
-                  (data / "video.mp4").string() + "' --seed 640,512 -o '" + (dir / "ssd.csv").string() + "'");
+  // Two seeds from a file (the first is the one SGBM checks below), a comment and a blank line.
+  std::ofstream(dir / "seeds.txt") << "# u,v\n640,512\n\n700.5, 480\n";
+  res = run_beatsim("track ssd --rig '" + (dir / "rig.yaml").string() + "' --stereo-video '" +
+                    (data / "video.mp4").string() + "' --seed-file '" + (dir / "seeds.txt").string() + "' -o '" +
+                    (dir / "ssd.csv").string() + "'");
   ASSERT_EQ(res.exit_code, 0) << res.err;
   std::string header;
-  const auto rows = read_csv(dir / "ssd.csv", header);
-  EXPECT_EQ(header, "frame,x,y,z,valid");
+  const auto all = read_csv(dir / "ssd.csv", header);
+  EXPECT_EQ(header, "frame,point,x,y,z,valid");
+  ASSERT_EQ(all.size(), 20u);
+  std::vector<std::vector<double>> rows;  // point 0, with the point column removed
+  for (size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(all[k][0], static_cast<double>(k / 2));
+    EXPECT_EQ(all[k][1], static_cast<double>(k % 2));
+    EXPECT_EQ(all[k][5], 1.0) << "row " << k;
+    if (k % 2 == 0) rows.push_back({all[k][0], all[k][2], all[k][3], all[k][4], all[k][5]});
+  }
   ASSERT_EQ(rows.size(), 10u);
   for (size_t k = 0; k < rows.size(); ++k) {
     EXPECT_EQ(rows[k][4], 1.0);

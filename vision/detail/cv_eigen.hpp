@@ -27,4 +27,13 @@ Eigen::Matrix<double, R, C> to_eigen(const cv::Mat& m) {
   return e;
 }
 
+// A distortion row or column of any length as an Eigen column.
+inline Eigen::VectorXd to_eigen_vector(const cv::Mat& m) {
+  cv::Mat d;
+  m.reshape(1, static_cast<int>(m.total())).convertTo(d, CV_64F);
+  Eigen::VectorXd e(static_cast<Eigen::Index>(d.rows));
+  for (int i = 0; i < d.rows; ++i) e(i) = d.at<double>(i);
+  return e;
+}
+
 }  // namespace beatsim::vision::detail
