@@ -32,11 +32,12 @@ void print_views(const vision::CalibrationResult& res) {
                   v.joint.reprojection);
   }
   std::printf("views used: %d of %zu\n", res.views_used, res.views.size());
-  std::printf("held out, mean: intrinsics fixed epipolar %.4f px reprojection %.4f px; joint %.4f px %.4f px\n",
-              res.held_out_fixed.epipolar, res.held_out_fixed.reprojection, res.held_out_joint.epipolar,
-              res.held_out_joint.reprojection);
+  std::printf(
+      "held out, mean: intrinsics fixed epipolar %.4f px reprojection %.4f px; joint %.4f px %.4f px\n",
+      res.held_out_fixed.epipolar, res.held_out_fixed.reprojection, res.held_out_joint.epipolar,
+      res.held_out_joint.reprojection);
   std::printf("stereo: %s\n", res.joint ? "joint refinement (it predicts held-out views better)"
-                                         : "intrinsics fixed from the mono calibrations");
+                                        : "intrinsics fixed from the mono calibrations");
 }
 
 void run(const CalibrateArgs& a) {
@@ -80,7 +81,8 @@ const Command command(41, [](CLI::App& root) {
       "the intrinsics fixed, and keeps the joint refinement (intrinsics free) only when a\n"
       "leave-one-view-out check says it predicts unseen views better; prints per view the held-out\n"
       "epipolar and reprojection errors (px), mono/stereo RMS and the mean epipolar error (px).\n"
-      "--model: standard (5 coefficients), rational (8) or thin-prism (12). --world LEFT,RIGHT sets the world\n"
+      "--model: standard (5 coefficients), rational (8) or thin-prism (12). --world LEFT,RIGHT sets the "
+      "world\n"
       "frame from a board lying in the membrane plane: origin at the board centre, z towards the\n"
       "cameras. Units: --square in mm, so T and the baseline come out in mm.\n"
       "Example: beatsim calibrate --left 'left*.jpg' --right 'right*.jpg' --board 9x6 --square 30 -o "

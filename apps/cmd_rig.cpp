@@ -21,6 +21,8 @@ void print_summary(const vision::StereoRig& rig, std::ostream& out) {
       << rig.left.K(1, 2) << ")\n"
       << "right fx " << rig.right.K(0, 0) << " fy " << rig.right.K(1, 1) << " c (" << rig.right.K(0, 2)
       << ", " << rig.right.K(1, 2) << ")\n"
+      << "distortion: " << rig.left.D.size() << " / " << rig.right.D.size()
+      << " coefficients (left / right)\n"
       << "baseline " << rig.baseline() << " mm; T = (" << rig.T.transpose() << ") mm\n"
       << "rectified f " << rect.focal() << " px, cx " << rect.cx(vision::Side::left) << ", cy " << rect.cy()
       << "\n";
@@ -44,6 +46,8 @@ const Command command(40, [](CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "rig",
       "Stereo rig files (OpenCV YAML: image_width, image_height, K1, D1, K2, D2, R, T, R_wl, t_wl; mm).\n"
+      "Distortion D1, D2: any OpenCV model, 4, 5 (standard), 8 (rational), 12 (thin prism) or 14 (tilted)\n"
+      "coefficients, as 1xN or Nx1.\n"
       "  import: convert the common M1/D1/M2/D2/R/T layout (OpenCV stereo_calib, SurgT) to a rig file;\n"
       "          that layout has no image size, so give --size; the world frame is the left camera.\n"
       "  show:   check a rig file (every key, shape and value) and print focal lengths and baseline.\n"

@@ -103,8 +103,8 @@ void track_ssd(const TrackArgs& a, const vision::StereoRig& rig, const vision::R
       } else {
         p = &trackers[i].track(left, right);
       }
-      out << seq.frame() << "," << i << "," << p->world.x() << "," << p->world.y() << "," << p->world.z() << ","
-          << (p->valid ? 1 : 0) << "\n";
+      out << seq.frame() << "," << i << "," << p->world.x() << "," << p->world.y() << "," << p->world.z()
+          << "," << (p->valid ? 1 : 0) << "\n";
       valid += p->valid;
       ++total;
     }

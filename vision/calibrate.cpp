@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <iostream>
+#include <limits>
 
 #include "vision/detail/cv_eigen.hpp"
 
@@ -38,6 +39,26 @@ double view_error(const std::vector<cv::Point3f>& obj, const std::vector<cv::Poi
   }
   return std::sqrt(sum / static_cast<double>(img.size()));
 }
+
+// The smallest distance between neighbouring corners of a detected board (px).
+double corner_spacing(const std::vector<cv::Point2f>& pts, cv::Size pattern) {
+  double d = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < pattern.height; ++r)
+    for (int c = 0; c < pattern.width; ++c) {
+      const cv::Point2f p = pts[static_cast<size_t>(r * pattern.width + c)];
+      if (c + 1 < pattern.width)
+        d = std::min(d,
+                     static_cast<double>(cv::norm(pts[static_cast<size_t>(r * pattern.width + c + 1)] - p)));
+      if (r + 1 < pattern.height)
+        d = std::min(
+            d, static_cast<double>(cv::norm(pts[static_cast<size_t>((r + 1) * pattern.width + c)] - p)));
+    }
+  return d;
+}
+
+// cornerSubPix half-window per px of corner spacing (on Bouguet's pairs 0.3 gives 0.18 px mono RMS
+// against 0.23 at a fixed half-window of 3 and 0.41 at 11).
+constexpr double kWindowPerSquare = 0.3;
 
 double median(std::vector<double> v) {
   std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
@@ -90,7 +111,12 @@ std::vector<cv::Point2f> detect_board(const cv::Mat& gray, const BoardSpec& boar
     pts.clear();
     return pts;
   }
-  cv::cornerSubPix(gray, pts, cv::Size(11, 11), cv::Size(-1, -1),
+  // The refinement window must hold one corner's X-junction and no neighbour's: a fixed 23 x 23 px
+  // window straddles neighbouring corners on a board seen small (Bouguet's pairs: squares of about
+  // 20 px) and biases the fit (there: 0.41 instead of 0.20 px mono RMS, 0.5 mm on the baseline).
+  const int half =
+      std::clamp(static_cast<int>(std::floor(kWindowPerSquare * corner_spacing(pts, board.pattern))), 2, 11);
+  cv::cornerSubPix(gray, pts, cv::Size(half, half), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-4));
   return pts;
 }
@@ -196,8 +222,9 @@ StereoSolve solve_stereo(const std::vector<cv::Point3f>& obj_one, const Views& p
 
 // Board pose (left camera from board) fitted to both views by Gauss-Newton on the stereo
 // reprojection error, started from solvePnP on the left view. Returns the stereo RMS (px).
-double board_pose(const StereoRig& rig, const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& pl,
-                  const std::vector<cv::Point2f>& pr, Eigen::Matrix3d& R_lb, Eigen::Vector3d& t_lb) {
+double board_pose(const StereoRig& rig, const std::vector<cv::Point3f>& obj,
+                  const std::vector<cv::Point2f>& pl, const std::vector<cv::Point2f>& pr,
+                  Eigen::Matrix3d& R_lb, Eigen::Vector3d& t_lb) {
   const cv::Mat K1 = to_cv(rig.left.K), D1 = to_cv(rig.left.D).reshape(1, 1);
   const cv::Mat K2 = to_cv(rig.right.K), D2 = to_cv(rig.right.D).reshape(1, 1);
   cv::Mat rvec, tvec;
@@ -246,8 +273,8 @@ double board_pose(const StereoRig& rig, const std::vector<cv::Point3f>& obj, con
   return std::sqrt(r.squaredNorm() / (static_cast<double>(r.size()) / 2.0));
 }
 
-HeldOut held_out(const StereoRig& rig, const std::vector<cv::Point3f>& obj, const std::vector<cv::Point2f>& pl,
-                 const std::vector<cv::Point2f>& pr) {
+HeldOut held_out(const StereoRig& rig, const std::vector<cv::Point3f>& obj,
+                 const std::vector<cv::Point2f>& pl, const std::vector<cv::Point2f>& pr) {
   HeldOut h;
   h.epipolar = mean_epipolar_error(rig, {pl}, {pr});
   Eigen::Matrix3d R;

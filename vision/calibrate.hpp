@@ -55,7 +55,7 @@ struct CalibrationOptions {
 
 // What a calibration without one view predicts for that view (px). NaN when not measured.
 struct HeldOut {
-  double epipolar = std::numeric_limits<double>::quiet_NaN();  // mean distance to the epipolar lines
+  double epipolar = std::numeric_limits<double>::quiet_NaN();      // mean distance to the epipolar lines
   double reprojection = std::numeric_limits<double>::quiet_NaN();  // RMS, board pose from both views
 };
 
@@ -75,7 +75,7 @@ struct CalibrationResult {
   double rms_stereo = 0;               // cv::stereoCalibrate RMS (px)
   double epipolar_mean = 0;            // mean distance of points to their epipolar lines (px)
   int views_used = 0;
-  bool joint = false;  // the joint refinement was kept (the held-out check said it helps)
+  bool joint = false;                      // the joint refinement was kept (the held-out check said it helps)
   HeldOut held_out_fixed, held_out_joint;  // means over the used views; NaN without the check
 };
 

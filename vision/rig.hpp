@@ -25,8 +25,8 @@ class RigError : public std::invalid_argument {
 // OpenCV's distortion vector: k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tau_x tau_y]]]], i.e. 4, 5
 // (standard), 8 (rational), 12 (thin prism) or 14 (tilted sensor) coefficients.
 struct Camera {
-  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();   // pixels
-  Eigen::VectorXd D = Eigen::VectorXd::Zero(5);      // see above
+  Eigen::Matrix3d K = Eigen::Matrix3d::Identity();  // pixels
+  Eigen::VectorXd D = Eigen::VectorXd::Zero(5);     // see above
 };
 
 // True for the coefficient counts OpenCV defines: 4, 5, 8, 12, 14.

@@ -41,7 +41,8 @@ bool lucas_kanade_refine(const cv::Mat& image, const cv::Mat& templ, Eigen::Vect
   const double n_var = static_cast<double>(t.total()) * std::max(variance(templ), 1e-6);
   for (int it = 0; it < 30; ++it) {
     cv::getRectSubPix(image, templ.size(),
-                      cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())), warp, CV_32F);
+                      cv::Point2f(static_cast<float>(centre.x()), static_cast<float>(centre.y())), warp,
+                      CV_32F);
     cv::Mat e = warp - cv::mean(warp)[0] - t;
     const double bx = gx(in).dot(e(in)), by = gy(in).dot(e(in));
     Eigen::Vector2d dp = x_only ? Eigen::Vector2d(bx / hxx, 0)
@@ -169,8 +170,9 @@ const TrackedPoint& SsdTracker::track(const cv::Mat& left, const cv::Mat& right)
   vel_ = next - pos_;
   pos_ = next;
   if (corrected) {
-    cv::getRectSubPix(left, templ_.size(), cv::Point2f(static_cast<float>(pos_.x()), static_cast<float>(pos_.y())),
-                      templ_, CV_32F);
+    cv::getRectSubPix(left, templ_.size(),
+                      cv::Point2f(static_cast<float>(pos_.x()), static_cast<float>(pos_.y())), templ_,
+                      CV_32F);
     refreshed_ = true;
   }
   stereo(left, right, false);
@@ -216,8 +218,8 @@ void SsdTracker::stereo(const cv::Mat& left, const cv::Mat& right, bool first) {
   if (!m.valid || m.sharpness < p_.min_sharpness || m.residual > p_.max_residual) return;
   // Lucas-Kanade along the row from the parabola peak, on the rectified right block around it.
   Eigen::Vector2d pr(m.x_right, pl.y());
-  const cv::Rect rblk(static_cast<int>(std::floor(pr.x())) - margin, static_cast<int>(std::floor(pr.y())) - margin,
-                      2 * margin + 1, 2 * margin + 1);
+  const cv::Rect rblk(static_cast<int>(std::floor(pr.x())) - margin,
+                      static_cast<int>(std::floor(pr.y())) - margin, 2 * margin + 1, 2 * margin + 1);
   if (rect_.rectify_roi(Side::right, right, rblk, right_patch_) == rblk) {
     Eigen::Vector2d local(pr.x() - rblk.x, pr.y() - rblk.y);
     if (lucas_kanade_refine(right_patch_, rect_templ_, local, true, 1.0)) pr.x() = local.x() + rblk.x;

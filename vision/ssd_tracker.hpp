@@ -69,7 +69,7 @@ class SsdTracker {
 
   const TrackedPoint& result() const { return result_; }
   const Eigen::Vector2d& position() const { return pos_; }  // left original px
-  bool template_refreshed() const { return refreshed_; }  // this frame passed the drift test
+  bool template_refreshed() const { return refreshed_; }    // this frame passed the drift test
 
  private:
   bool search_left(const cv::Mat& left, const cv::Mat& templ, const Eigen::Vector2d& centre, int radius,

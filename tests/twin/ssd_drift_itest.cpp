@@ -37,7 +37,8 @@ class PlaneWaveTexture {
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         double s = 0;
-        for (const auto& w : waves) s += std::sin(w.x() * (-kHalf + j * kStep) + w.y() * (-kHalf + i * kStep) + w.z());
+        for (const auto& w : waves)
+          s += std::sin(w.x() * (-kHalf + j * kStep) + w.y() * (-kHalf + i * kStep) + w.z());
         table_.at<float>(i, j) = static_cast<float>(0.5 + 0.35 * std::tanh(s / 3.5));
       }
   }
@@ -82,38 +83,42 @@ TEST(SsdDrift, HeartPatchWithAnUntunedTextureOverOneLoop) {
   const auto heart_tex = std::make_shared<const HeartTexture>(HeartPatchShape{}, 7);
   const PlaneWaveTexture tex(2026);
   const int frames = 60;  // one loop: frame 60 is frame 0's pose again
-  SsdTracker tracker(rect);
-  // Three material points: the centre and two off-centre points on the dome.
+  // Three material points, the centre and two off-centre points on the dome, tracked in the same frames.
   const std::vector<Eigen::Vector2d> material{{0, 0}, {8, -5}, {-10, 6}};
-  for (const Eigen::Vector2d& m : material) {
-    Eigen::Vector3d e0 = Eigen::Vector3d::Zero(), e_last = Eigen::Vector3d::Zero();
-    double sum2 = 0, worst_growth = 0;
-    int valid = 0;
-    for (int k = 0; k <= frames; ++k) {
-      HeartState st;
-      st.t = traj.position(k * traj.period() / frames);
-      const HeartSurface heart(heart_tex, st);
-      const RetexturedHeart surface(heart, tex);
-      const StereoImages img = renderer.render(surface, static_cast<std::uint64_t>(k) + 900);
-      const Eigen::Vector3d truth = heart.position(m);
-      const TrackedPoint& p = k == 0 ? tracker.init(img.left, img.right, observe(rig, truth).left)
-                                     : tracker.track(img.left, img.right);
+  const size_t n = material.size();
+  std::vector<SsdTracker> trackers;
+  for (size_t i = 0; i < n; ++i) trackers.emplace_back(rect);
+  std::vector<Eigen::Vector3d> e0(n, Eigen::Vector3d::Zero()), e_last(n, Eigen::Vector3d::Zero());
+  std::vector<double> sum2(n, 0), worst_growth(n, 0);
+  std::vector<int> valid(n, 0);
+  for (int k = 0; k <= frames; ++k) {
+    HeartState st;
+    st.t = traj.position(k * traj.period() / frames);
+    const HeartSurface heart(heart_tex, st);
+    const RetexturedHeart surface(heart, tex);
+    const StereoImages img = renderer.render(surface, static_cast<std::uint64_t>(k) + 900);
+    for (size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d truth = heart.position(material[i]);
+      const TrackedPoint& p = k == 0 ? trackers[i].init(img.left, img.right, observe(rig, truth).left)
+                                     : trackers[i].track(img.left, img.right);
       if (!p.valid) continue;
-      ++valid;
+      ++valid[i];
       const Eigen::Vector3d e = p.world - truth;
-      sum2 += e.squaredNorm();
-      if (k == 0) e0 = e;
-      worst_growth = std::max(worst_growth, (e - e0).norm());
-      if (k == frames) e_last = e;
+      sum2[i] += e.squaredNorm();
+      if (k == 0) e0[i] = e;
+      worst_growth[i] = std::max(worst_growth[i], (e - e0[i]).norm());
+      if (k == frames) e_last[i] = e;
     }
-    const double drift = (e_last - e0).norm();
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double drift = (e_last[i] - e0[i]).norm(), rms = std::sqrt(sum2[i] / std::max(valid[i], 1));
     std::printf(
         "SSD on the twin heart, plane-wave texture, point (%.0f, %.0f) mm, %d frames: drift over the loop "
         "%.4f mm, largest error change from frame 0 %.4f mm, 3-D rms %.4f mm, %d of %d valid\n",
-        m.x(), m.y(), frames, drift, worst_growth, std::sqrt(sum2 / std::max(valid, 1)), valid, frames + 1);
-    ASSERT_EQ(valid, frames + 1) << "every frame must be tracked for the drift to be measured";
+        material[i].x(), material[i].y(), frames, drift, worst_growth[i], rms, valid[i], frames + 1);
+    ASSERT_EQ(valid[i], frames + 1) << "every frame must be tracked for the drift to be measured";
     EXPECT_LE(drift, 0.1);
-    EXPECT_LT(std::sqrt(sum2 / valid), 0.3);
+    EXPECT_LT(rms, 0.3);
   }
 }
 

@@ -93,14 +93,15 @@ TEST(Calibrate, BouguetPairsAtLeastAsGoodAsOpenCVSample) {
       "Bouguet: 99.802 mm\n",
       res.views_used, res.rms_left, res.rms_right, res.rms_stereo, res.epipolar_mean, res.rig.baseline(),
       sample.rms, sample.epipolar, sample.baseline);
-  std::printf("  view: mono RMS left / right; held out epipolar, reprojection: intrinsics fixed | joint (px)\n");
+  std::printf(
+      "  view: mono RMS left / right; held out epipolar, reprojection: intrinsics fixed | joint (px)\n");
   for (const ViewReport& v : res.views)
     std::printf("  %s: %.3f / %.3f%s; %.4f %.4f | %.4f %.4f\n", v.left.c_str(), v.error_left, v.error_right,
                 v.dropped ? " dropped" : "", v.fixed.epipolar, v.fixed.reprojection, v.joint.epipolar,
                 v.joint.reprojection);
-  std::printf("held out, mean: fixed %.4f / %.4f px, joint %.4f / %.4f px -> %s\n", res.held_out_fixed.epipolar,
-              res.held_out_fixed.reprojection, res.held_out_joint.epipolar, res.held_out_joint.reprojection,
-              res.joint ? "joint kept" : "intrinsics fixed");
+  std::printf("held out, mean: fixed %.4f / %.4f px, joint %.4f / %.4f px -> %s\n",
+              res.held_out_fixed.epipolar, res.held_out_fixed.reprojection, res.held_out_joint.epipolar,
+              res.held_out_joint.reprojection, res.joint ? "joint kept" : "intrinsics fixed");
   EXPECT_GE(res.views_used, 10);
   // Every used view has its held-out figures, and they are honest (positive, finite).
   for (const ViewReport& v : res.views)

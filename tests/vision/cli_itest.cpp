@@ -197,8 +197,8 @@ TEST(Cli, SurgTStereoVideoSsd) {
   // Two seeds from a file (the first is the one SGBM checks below), a comment and a blank line.
   std::ofstream(dir / "seeds.txt") << "# u,v\n640,512\n\n700.5, 480\n";
   res = run_beatsim("track ssd --rig '" + (dir / "rig.yaml").string() + "' --stereo-video '" +
-                    (data / "video.mp4").string() + "' --seed-file '" + (dir / "seeds.txt").string() + "' -o '" +
-                    (dir / "ssd.csv").string() + "'");
+                    (data / "video.mp4").string() + "' --seed-file '" + (dir / "seeds.txt").string() +
+                    "' -o '" + (dir / "ssd.csv").string() + "'");
   ASSERT_EQ(res.exit_code, 0) << res.err;
   std::string header;
   const auto all = read_csv(dir / "ssd.csv", header);

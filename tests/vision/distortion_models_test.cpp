@@ -30,8 +30,8 @@ cv::Mat to_cv(const Eigen::MatrixXd& e) {  // OpenCV's own copy, not beatsim's
 
 // Coefficients of realistic size for each model (k1 k2 p1 p2 k3 k4 k5 k6 s1 s2 s3 s4 tau_x tau_y).
 Eigen::VectorXd coefficients(int n, double scale) {
-  const double all[14] = {-0.21, 0.12, 0.0012, -0.0008, -0.02, 0.05, -0.03, 0.01,
-                          0.002, -0.001, -0.0015, 0.0007, 0.01, -0.008};
+  const double all[14] = {-0.21, 0.12,  0.0012, -0.0008, -0.02,  0.05, -0.03,
+                          0.01,  0.002, -0.001, -0.0015, 0.0007, 0.01, -0.008};
   Eigen::VectorXd D(n);
   for (int i = 0; i < n; ++i) D(i) = scale * all[i];
   return D;

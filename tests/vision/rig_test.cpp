@@ -78,13 +78,14 @@ TEST(Rig, NamesAnExtraKey) { expect_rig_error(rig_text() + "baseline: 60\n", "'b
 
 TEST(Rig, NamesABadShape) {
   expect_rig_error(
-      replace_key(rig_text(), "D1",
-                  "D1: !!opencv-matrix\n   rows: 1\n   cols: 6\n   dt: d\n   data: [ 0., 0., 0., 0., 0., 0. ]"),
+      replace_key(
+          rig_text(), "D1",
+          "D1: !!opencv-matrix\n   rows: 1\n   cols: 6\n   dt: d\n   data: [ 0., 0., 0., 0., 0., 0. ]"),
       "'D1': has 6 coefficients");  // OpenCV's models have 4, 5, 8, 12 or 14
-  expect_rig_error(
-      replace_key(rig_text(), "D2",
-                  "D2: !!opencv-matrix\n   rows: 2\n   cols: 4\n   dt: d\n   data: [ 0., 0., 0., 0., 0., 0., 0., 0. ]"),
-      "'D2': must be a 1xN or Nx1 matrix");
+  expect_rig_error(replace_key(rig_text(), "D2",
+                               "D2: !!opencv-matrix\n   rows: 2\n   cols: 4\n   dt: d\n   data: [ 0., 0., "
+                               "0., 0., 0., 0., 0., 0. ]"),
+                   "'D2': must be a 1xN or Nx1 matrix");
   expect_rig_error(replace_key(rig_text(), "K2", "K2: 3"), "'K2': must be an OpenCV matrix");
   expect_rig_error(replace_key(rig_text(), "image_width", "image_width: 640.5"),
                    "'image_width': must be an integer");

@@ -45,7 +45,8 @@ TEST(SsdSurgT, ForwardBackwardAndAgainstPyramidalLucasKanade) {
   cv::goodFeaturesToTrack(left[0](centre), corners, 30, 0.01, 40, cv::noArray(), 7);
   ASSERT_GE(corners.size(), 10u);
   std::vector<cv::Point2f> lk_pts;
-  for (auto& c : corners) lk_pts.push_back(c + cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)));
+  for (auto& c : corners)
+    lk_pts.push_back(c + cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)));
   // OpenCV's pyramidal LK, frame to frame (its own sub-pixel tracking), forward to the last frame.
   std::vector<cv::Point2f> lk = lk_pts, next;
   std::vector<uchar> lk_ok(lk.size(), 1), status;
@@ -88,7 +89,8 @@ TEST(SsdSurgT, ForwardBackwardAndAgainstPyramidalLucasKanade) {
   for (double e : fb) fb_mean += e;
   fb_mean /= static_cast<double>(fb.size());
   std::printf(
-      "SSD on SurgT (%zu points, 10 frames): forward-backward error mean %.3f px, median %.3f px, worst %.3f px; "
+      "SSD on SurgT (%zu points, 10 frames): forward-backward error mean %.3f px, median %.3f px, worst %.3f "
+      "px; "
       "forward end vs pyramidal LK: median %.3f px, worst %.3f px; LK motion median %.2f px; "
       "stereo valid %d of %d\n",
       fb.size(), fb_mean, median(fb), *std::max_element(fb.begin(), fb.end()), median(vs_lk),
