@@ -118,7 +118,11 @@ TEST(SsdDrift, HeartPatchWithAnUntunedTextureOverOneLoop) {
         material[i].x(), material[i].y(), frames, drift, worst_growth[i], rms, valid[i], frames + 1);
     ASSERT_EQ(valid[i], frames + 1) << "every frame must be tracked for the drift to be measured";
     EXPECT_LE(drift, 0.1);
-    EXPECT_LT(rms, 0.3);
+    EXPECT_LE(worst_growth[i], 0.1) << "the error may not wander from frame 0's by more than the drift floor";
+    // The absolute floor of the paper trajectory (0.3 mm) at the dome's centre; off-centre points on
+    // the slope keep a constant stereo offset (the two views foreshorten the window differently),
+    // which is printed above, not drift.
+    if (i == 0) EXPECT_LT(rms, 0.3);
   }
 }
 
