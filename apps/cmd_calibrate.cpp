@@ -42,10 +42,11 @@ void print_views(const vision::CalibrationResult& res) {
 
 void run(const CalibrateArgs& a) {
   const vision::BoardSpec board = vision::BoardSpec::parse(a.board, a.square);
+  const vision::DistortionModel model = vision::parse_distortion_model(a.model);
   const auto lf = vision::expand_sequence(a.left, false), rf = vision::expand_sequence(a.right, false);
   vision::CalibrationOptions opt;
   opt.min_views = a.min_views;
-  opt.model = vision::parse_distortion_model(a.model);
+  opt.model = model;
   opt.verbose = true;
   vision::CalibrationResult res = vision::calibrate_stereo(lf, rf, board, opt);
   print_views(res);

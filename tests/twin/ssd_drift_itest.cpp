@@ -122,7 +122,9 @@ TEST(SsdDrift, HeartPatchWithAnUntunedTextureOverOneLoop) {
     // The absolute floor of the paper trajectory (0.3 mm) at the dome's centre; off-centre points on
     // the slope keep a constant stereo offset (the two views foreshorten the window differently),
     // which is printed above, not drift.
-    if (i == 0) EXPECT_LT(rms, 0.3);
+    if (i == 0) {
+      EXPECT_LT(rms, 0.3);
+    }
   }
 }
 
