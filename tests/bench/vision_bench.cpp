@@ -195,6 +195,30 @@ void BM_SsdTrackOnePoint(benchmark::State& state) {
 }
 BENCHMARK(BM_SsdTrackOnePoint)->Unit(benchmark::kMicrosecond);
 
+// Many points at once (track ssd --seed-file): one tracker per point on a grid, per stereo frame.
+void BM_SsdTrackManyPoints(benchmark::State& state) {
+  cv::setNumThreads(1);
+  static TextureScene s;
+  const int n = static_cast<int>(state.range(0));
+  std::vector<SsdTracker> trackers;
+  for (int i = 0; i < n; ++i) {
+    trackers.emplace_back(*s.rect);
+    trackers.back().init(s.left[0], s.right[0], {200.0 + 40 * (i % 7), 160.0 + 40 * (i / 7)});
+  }
+  int k = 0, valid = 0;
+  for (auto _ : state) {
+    k ^= 1;
+    valid = 0;
+    for (auto& t : trackers) valid += t.track(s.left[k], s.right[k]).valid;
+    benchmark::DoNotOptimize(valid);
+  }
+  state.counters["valid"] = valid;
+  state.counters["points"] = n;
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SsdTrackManyPoints)->Arg(8)->Arg(28)->Unit(benchmark::kMicrosecond);
+
 // Scanline search: ours (one 20-row band over the disparity range) vs matchTemplate over the whole
 // right image.
 void BM_ScanlineSsdOurs(benchmark::State& state) {
