@@ -189,7 +189,12 @@ const Command command(42, [](CLI::App& root) {
     args->mode = "dots";
     run(*args);
   });
-  CLI::App* ssd = cmd->add_subcommand("ssd", "Track points by SSD correlation");
+  CLI::App* ssd = cmd->add_subcommand(
+      "ssd",
+      "Track points by 20x20 SSD correlation, drift-free against the first frame's template; CSV\n"
+      "frame,point,x,y,z,valid (world mm; point = seed index from 0). Seeds are pixels of the first left\n"
+      "image as recorded: --seed U,V or --seed-file FILE (one U,V per line, # comments).\n"
+      "Example: beatsim track ssd --rig rig.yaml --stereo-video clip.mp4 --seed-file seeds.txt -o ssd.csv");
   add_common(*ssd, *args);
   ssd->add_option("--seed", args->seed, "U,V pixel of the first left image (original, not rectified)");
   ssd->add_option("--seed-file", args->seed_file, "File of seeds, one U,V pixel per line ('312.5,240')");
