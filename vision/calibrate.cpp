@@ -162,6 +162,17 @@ int model_flags(DistortionModel m) {
   return 0;
 }
 
+// The coefficients of a model (OpenCV returns 14 with the unused ones zero).
+int model_count(int flags) {
+  if (flags & cv::CALIB_THIN_PRISM_MODEL) return 12;
+  return (flags & cv::CALIB_RATIONAL_MODEL) ? 8 : 5;
+}
+
+cv::Mat first_coefficients(const cv::Mat& D, int n) {
+  const cv::Mat row = D.reshape(1, 1);
+  return row.colRange(0, std::min(n, row.cols)).clone();
+}
+
 const cv::TermCriteria kTight(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-10);
 
 using Views = std::vector<std::vector<cv::Point2f>>;
@@ -174,6 +185,7 @@ double mono_calibrate(const std::vector<cv::Point3f>& obj_one, const Views& pts,
   K = cv::Mat();
   D = cv::Mat();
   const double rms = cv::calibrateCamera(obj, pts, size, K, D, rv, tv, flags, kTight);
+  D = first_coefficients(D, model_count(flags));
   if (errs) {
     errs->resize(pts.size());
     for (size_t v = 0; v < pts.size(); ++v) (*errs)[v] = view_error(obj_one, pts[v], rv[v], tv[v], K, D);
@@ -211,11 +223,12 @@ StereoSolve solve_stereo(const std::vector<cv::Point3f>& obj_one, const Views& p
   const std::vector<std::vector<cv::Point3f>> obj(pl.size(), obj_one);
   s.rms_fixed = cv::stereoCalibrate(obj, pl, pr, K1, D1, K2, D2, size, R, T, E, F,
                                     cv::CALIB_FIX_INTRINSIC | flags, kTight);
-  s.fixed = to_rig(size, K1, D1, K2, D2, R, T);
+  const int n = model_count(flags);
+  s.fixed = to_rig(size, K1, first_coefficients(D1, n), K2, first_coefficients(D2, n), R, T);
   if (with_joint) {
     s.rms_joint = cv::stereoCalibrate(obj, pl, pr, K1, D1, K2, D2, size, R, T, E, F,
                                       cv::CALIB_USE_INTRINSIC_GUESS | flags, kTight);
-    s.joint = to_rig(size, K1, D1, K2, D2, R, T);
+    s.joint = to_rig(size, K1, first_coefficients(D1, n), K2, first_coefficients(D2, n), R, T);
   }
   return s;
 }

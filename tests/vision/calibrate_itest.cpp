@@ -159,6 +159,33 @@ TEST(Calibrate, BouguetPairsAtLeastAsGoodAsOpenCVSample) {
   EXPECT_LE(rows / 54, 0.5);
 }
 
+// calibrate --model: the rational and thin-prism models give their 8 and 12 coefficients and still
+// Bouguet's baseline; a misspelt model is named.
+TEST(Calibrate, RationalAndThinPrismModels) {
+  BEATSIM_REQUIRE_DATA("opencv_bouguet_stereo_chessboard");
+  CalibrationOptions opt;
+  opt.leave_one_out = false;  // the held-out check is tested above; here only the models
+  for (const auto& [name, n] : {std::pair<std::string, long>{"rational", 8}, {"thin-prism", 12}}) {
+    opt.model = parse_distortion_model(name);
+    const CalibrationResult res =
+        calibrate_stereo(bouguet("left"), bouguet("right"), BoardSpec::parse("9x6", 30), opt);
+    std::printf("%s model: %ld / %ld coefficients, stereo RMS %.4f px, epipolar %.4f px, baseline %.3f mm\n",
+                name.c_str(), static_cast<long>(res.rig.left.D.size()),
+                static_cast<long>(res.rig.right.D.size()), res.rms_stereo, res.epipolar_mean,
+                res.rig.baseline());
+    EXPECT_EQ(res.rig.left.D.size(), n);
+    EXPECT_EQ(res.rig.right.D.size(), n);
+    EXPECT_NEAR(res.rig.baseline(), 99.80, 0.15) << name;
+    EXPECT_TRUE(std::isnan(res.held_out_fixed.epipolar)) << "no check was run: null, not 0";
+  }
+  try {
+    parse_distortion_model("fisheye");
+    FAIL();
+  } catch (const CalibrationError& e) {
+    EXPECT_NE(std::string(e.what()).find("'fisheye'"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Calibrate, TooFewViewsIsAClearError) {
   BEATSIM_REQUIRE_DATA("opencv_bouguet_stereo_chessboard");
   auto lf = bouguet("left"), rf = bouguet("right");

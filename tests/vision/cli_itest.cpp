@@ -162,6 +162,37 @@ TEST(Cli, TrackSsdBadSeedFileIsExitTwoWithAReason) {
   expect_error("", {"exactly one"});
 }
 
+// rig import and show with the rational (8, Nx1) and tilted (14) models.
+TEST(Cli, RigImportEightAndFourteenCoefficients) {
+  const auto dir = test::scratch_dir("cli_models");
+  const StereoRig rig = test_render::membrane_rig();
+  for (int n : {8, 14}) {
+    cv::Mat D = cv::Mat::zeros(n, 1, CV_64F);
+    D.at<double>(0) = -0.1, D.at<double>(1) = 0.04, D.at<double>(5) = 0.01, D.at<double>(n - 1) = 0.002;
+    const auto file = dir / ("m1_" + std::to_string(n) + ".yaml");
+    {
+      const auto mat = [](const Eigen::MatrixXd& e) {
+        cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
+        for (int i = 0; i < m.rows; ++i)
+          for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+        return m;
+      };
+      cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
+      fs << "M1" << mat(rig.left.K) << "D1" << D << "M2" << mat(rig.right.K) << "D2" << cv::Mat(D.t()) << "R"
+         << mat(rig.R) << "T" << mat(rig.T);
+    }
+    const auto out = dir / ("rig_" + std::to_string(n) + ".yaml");
+    auto res = run_beatsim("rig import '" + file.string() + "' --size 640x480 -o '" + out.string() + "'");
+    ASSERT_EQ(res.exit_code, 0) << res.err;
+    const std::string count = std::to_string(n) + " / " + std::to_string(n) + " coefficients";
+    EXPECT_NE(res.out.find(count), std::string::npos) << res.out;
+    res = run_beatsim("rig show '" + out.string() + "'");
+    ASSERT_EQ(res.exit_code, 0) << res.err;
+    EXPECT_NE(res.out.find(count), std::string::npos) << res.out;
+    EXPECT_EQ(read_rig(out).left.D.size(), n);
+  }
+}
+
 TEST(Cli, CalibrateBouguetAndTooFewViews) {
   BEATSIM_REQUIRE_DATA("opencv_bouguet_stereo_chessboard");
   const auto data = test::data_dir() / "opencv_bouguet_stereo_chessboard";
