@@ -119,9 +119,9 @@ TEST(SsdDrift, HeartPatchWithAnUntunedTextureOverOneLoop) {
     ASSERT_EQ(valid[i], frames + 1) << "every frame must be tracked for the drift to be measured";
     EXPECT_LE(drift, 0.1);
     EXPECT_LE(worst_growth[i], 0.1) << "the error may not wander from frame 0's by more than the drift floor";
-    // The absolute floor of the paper trajectory (0.3 mm) at the dome's centre; off-centre points on
-    // the slope keep a constant stereo offset (the two views foreshorten the window differently),
-    // which is printed above, not drift.
+    // The absolute floor of the paper trajectory (0.3 mm) at the dome's centre. The point (-10, 6) keeps
+    // a constant offset of about 0.3 mm from its first frame on (printed above): not drift, and not
+    // removed by fitting a horizontal scale in the stereo match; its cause is not established.
     if (i == 0) {
       EXPECT_LT(rms, 0.3);
     }
