@@ -136,6 +136,63 @@ TEST(Cli, TrackBadInputIsExitTwoWithAReason) {
   EXPECT_NE(res.err.find("--seed"), std::string::npos) << res.err;
 }
 
+// Bad seed files: each a clear message naming the file (and line), exit 2.
+TEST(Cli, TrackSsdBadSeedFileIsExitTwoWithAReason) {
+  const auto dir = test::scratch_dir("cli_seeds");
+  write_rig(test_render::membrane_rig(), dir / "rig.yaml");
+  const cv::Mat img(480, 640, CV_8U, cv::Scalar(40));
+  cv::imwrite((dir / "l_0000.png").string(), img);
+  cv::imwrite((dir / "r_0000.png").string(), img);
+  const std::string common = " --rig '" + (dir / "rig.yaml").string() + "' --left '" +
+                             (dir / "l_%04d.png").string() + "' --right '" + (dir / "r_%04d.png").string() +
+                             "' -o '" + (dir / "t.csv").string() + "'";
+  const auto expect_error = [&](const std::string& args, const std::vector<std::string>& needles) {
+    const auto res = run_beatsim("track ssd" + args + common);
+    EXPECT_EQ(res.exit_code, 2) << args;
+    for (const auto& n : needles) EXPECT_NE(res.err.find(n), std::string::npos) << args << ": " << res.err;
+  };
+  std::ofstream(dir / "garbled.txt") << "320,240\n12;40\n";
+  std::ofstream(dir / "outside.txt") << "320,240\n\n5,5\n";
+  std::ofstream(dir / "empty.txt") << "# nothing\n";
+  expect_error(" --seed-file '" + (dir / "garbled.txt").string() + "'", {"garbled.txt line 2", "12;40"});
+  expect_error(" --seed-file '" + (dir / "outside.txt").string() + "'", {"outside.txt line 3", "inside"});
+  expect_error(" --seed-file '" + (dir / "empty.txt").string() + "'", {"empty.txt", "no U,V"});
+  expect_error(" --seed-file '" + (dir / "missing.txt").string() + "'", {"missing.txt", "cannot read"});
+  expect_error(" --seed 320,240 --seed-file '" + (dir / "empty.txt").string() + "'", {"exactly one"});
+  expect_error("", {"exactly one"});
+}
+
+// rig import and show with the rational (8, Nx1) and tilted (14) models.
+TEST(Cli, RigImportEightAndFourteenCoefficients) {
+  const auto dir = test::scratch_dir("cli_models");
+  const StereoRig rig = test_render::membrane_rig();
+  for (int n : {8, 14}) {
+    cv::Mat D = cv::Mat::zeros(n, 1, CV_64F);
+    D.at<double>(0) = -0.1, D.at<double>(1) = 0.04, D.at<double>(5) = 0.01, D.at<double>(n - 1) = 0.002;
+    const auto file = dir / ("m1_" + std::to_string(n) + ".yaml");
+    {
+      const auto mat = [](const Eigen::MatrixXd& e) {
+        cv::Mat m(static_cast<int>(e.rows()), static_cast<int>(e.cols()), CV_64F);
+        for (int i = 0; i < m.rows; ++i)
+          for (int j = 0; j < m.cols; ++j) m.at<double>(i, j) = e(i, j);
+        return m;
+      };
+      cv::FileStorage fs(file.string(), cv::FileStorage::WRITE);
+      fs << "M1" << mat(rig.left.K) << "D1" << D << "M2" << mat(rig.right.K) << "D2" << cv::Mat(D.t()) << "R"
+         << mat(rig.R) << "T" << mat(rig.T);
+    }
+    const auto out = dir / ("rig_" + std::to_string(n) + ".yaml");
+    auto res = run_beatsim("rig import '" + file.string() + "' --size 640x480 -o '" + out.string() + "'");
+    ASSERT_EQ(res.exit_code, 0) << res.err;
+    const std::string count = std::to_string(n) + " / " + std::to_string(n) + " coefficients";
+    EXPECT_NE(res.out.find(count), std::string::npos) << res.out;
+    res = run_beatsim("rig show '" + out.string() + "'");
+    ASSERT_EQ(res.exit_code, 0) << res.err;
+    EXPECT_NE(res.out.find(count), std::string::npos) << res.out;
+    EXPECT_EQ(read_rig(out).left.D.size(), n);
+  }
+}
+
 TEST(Cli, CalibrateBouguetAndTooFewViews) {
   BEATSIM_REQUIRE_DATA("opencv_bouguet_stereo_chessboard");
   const auto data = test::data_dir() / "opencv_bouguet_stereo_chessboard";
@@ -168,13 +225,23 @@ TEST(Cli, SurgTStereoVideoSsd) {
   auto res = run_beatsim("rig import '" + (data / "calibration.yaml").string() + "' --size 1280x1024 -o '" +
                          (dir / "rig.yaml").string() + "'");
   ASSERT_EQ(res.exit_code, 0) << res.err;
-  res =
-      run_beatsim("track ssd --rig '" + (dir / "rig.yaml").string() + "' --stereo-video '" +
-                  (data / "video.mp4").string() + "' --seed 640,512 -o '" + (dir / "ssd.csv").string() + "'");
+  // Two seeds from a file (the first is the one SGBM checks below), a comment and a blank line.
+  std::ofstream(dir / "seeds.txt") << "# u,v\n640,512\n\n700.5, 480\n";
+  res = run_beatsim("track ssd --rig '" + (dir / "rig.yaml").string() + "' --stereo-video '" +
+                    (data / "video.mp4").string() + "' --seed-file '" + (dir / "seeds.txt").string() +
+                    "' -o '" + (dir / "ssd.csv").string() + "'");
   ASSERT_EQ(res.exit_code, 0) << res.err;
   std::string header;
-  const auto rows = read_csv(dir / "ssd.csv", header);
-  EXPECT_EQ(header, "frame,x,y,z,valid");
+  const auto all = read_csv(dir / "ssd.csv", header);
+  EXPECT_EQ(header, "frame,point,x,y,z,valid");
+  ASSERT_EQ(all.size(), 20u);
+  std::vector<std::vector<double>> rows;  // point 0, with the point column removed
+  for (size_t k = 0; k < all.size(); ++k) {
+    EXPECT_EQ(all[k][0], static_cast<double>(k / 2));
+    EXPECT_EQ(all[k][1], static_cast<double>(k % 2));
+    EXPECT_EQ(all[k][5], 1.0) << "row " << k;
+    if (k % 2 == 0) rows.push_back({all[k][0], all[k][2], all[k][3], all[k][4], all[k][5]});
+  }
   ASSERT_EQ(rows.size(), 10u);
   for (size_t k = 0; k < rows.size(); ++k) {
     EXPECT_EQ(rows[k][4], 1.0);
