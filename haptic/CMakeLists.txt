@@ -4,3 +4,4 @@ beatsim_module(haptic
           contact_model.cpp force_renderer.cpp safety.cpp pipeline.cpp servo_loop.cpp
           synthetic_membrane.cpp session.cpp session_runner.cpp input_device.cpp
   PUBLIC_DEPS beatsim::fem Eigen3::Eigen Threads::Threads)
+add_subdirectory(igtl)
