@@ -319,9 +319,11 @@ void Server::Impl::accept_clients() {
         ::accept4(listen_fd, reinterpret_cast<sockaddr*>(&addr), &len, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;
     if (static_cast<int>(clients.size()) >= config.max_clients) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++counters.refused;  // counted before the client can see the close
+      }
       ::close(fd);
-      std::lock_guard<std::mutex> lock(mutex);
-      ++counters.refused;
       continue;
     }
     const int one = 1;
