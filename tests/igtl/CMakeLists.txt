@@ -25,3 +25,10 @@ foreach(exe ReceiveClient TrackerClient PolyDataClient)
     add_dependencies(igtl_client_tests igtl_example_${exe})
   endif()
 endforeach()
+
+# Publish cost, publish-to-receipt latency (our client and ReceiveClient), servo floors under a flood.
+if(TARGET igtl_example_ReceiveClient)
+  beatsim_benchmark(NAME igtl_bench SOURCES igtl_bench.cpp DEPS beatsim::igtl OpenIGTLink::OpenIGTLink)
+  target_compile_definitions(igtl_bench PRIVATE IGTL_ReceiveClient="$<TARGET_FILE:igtl_example_ReceiveClient>")
+  add_dependencies(igtl_bench igtl_example_ReceiveClient)
+endif()

@@ -56,7 +56,7 @@ TEST(MpiSweep, TwoRanksWriteWhatTheSerialRunWrites) {
     GTEST_SKIP() << "SKIPPED: mpirun is not installed";
   const fs::path dir = beatsim::test::scratch_dir("mpi");
   const fs::path yaml = dir / "sweep.yaml";
-  std::ofstream(yaml) << "material.E: [5, 27.2]\ngeometry.thickness: [1.6, 2.4]\nmesh.n: [28]\n"
+  std::ofstream(yaml) << "material.E: [5, 27.2]\ngeometry.thickness: [1.6, 2.4]\nmesh.n: [40]\n"
                          "fem.formulation: [linear, nonlinear]\n";
   const std::string demo = SWEEP_DEMO;
   const Ran serial =
