@@ -9,6 +9,6 @@ if(NOT TARGET OpenIGTLink::OpenIGTLink)
 endif()
 
 beatsim_module(igtl
-  SOURCES server.cpp igtl_device.cpp
+  SOURCES server.cpp igtl_device.cpp session_feed.cpp
   PUBLIC_DEPS beatsim::haptic Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS OpenIGTLink::OpenIGTLink)

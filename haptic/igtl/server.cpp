@@ -127,7 +127,7 @@ struct StatusValue {
 };
 struct SurfaceValue {
   std::vector<Eigen::Vector3d> vertices;
-  std::vector<std::array<int, 3>> triangles;
+  std::vector<Eigen::Vector3i> triangles;
   double time = 0, wall = 0;
 };
 struct ImageValue {
@@ -586,7 +586,7 @@ void Server::publish_status(const Status& s) {
 }
 
 void Server::publish_surface(const std::vector<Eigen::Vector3d>& vertices,
-                             const std::vector<std::array<int, 3>>& triangles, double t) {
+                             const std::vector<Eigen::Vector3i>& triangles, double t) {
   const double now = steady_now();
   if (impl_->config.surface_rate <= 0 || now < impl_->surface_next) return;
   impl_->surface_next = now + 1 / impl_->config.surface_rate;
@@ -599,7 +599,7 @@ void Server::publish_surface(const std::vector<Eigen::Vector3d>& vertices,
 }
 
 void Server::publish_image(const std::uint8_t* data, int width, int height, int channels, std::size_t stride,
-                           double t) {
+                           double t, bool bgr) {
   if (!(channels == 1 || channels == 3) || width <= 0 || height <= 0 || !data)
     throw std::invalid_argument("igtl: publish_image takes a non-empty 8-bit image with 1 or 3 channels");
   const double now = steady_now();
@@ -611,6 +611,8 @@ void Server::publish_image(const std::uint8_t* data, int width, int height, int 
   for (int y = 0; y < height; ++y)
     std::memcpy(v.pixels.data() + row * static_cast<std::size_t>(y),
                 data + stride * static_cast<std::size_t>(y), row);
+  if (bgr && channels == 3)
+    for (std::size_t i = 0; i + 2 < v.pixels.size(); i += 3) std::swap(v.pixels[i], v.pixels[i + 2]);
   v.width = width;
   v.height = height;
   v.channels = channels;

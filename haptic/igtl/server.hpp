@@ -105,14 +105,16 @@ class Server {
   void publish_tool(const Eigen::Vector3d& position_mm, const Eigen::Quaterniond& orientation, double t);
   void publish_contact(const Eigen::Vector3d& point_mm, bool contact, double t);
   void publish_status(const Status& status);
-  // vertices: #V by 3 (mm, world frame); triangles: #F by 3 vertex ids. Calls faster than
-  // surface_rate return at once (only what will be sent is copied).
+  // vertices: #V by 3 (mm, world frame); triangles: #F by 3 vertex ids (haptic::Surface's
+  // positions and triangles). Calls faster than surface_rate return at once (only what will be
+  // sent is copied).
   void publish_surface(const std::vector<Eigen::Vector3d>& vertices,
-                       const std::vector<std::array<int, 3>>& triangles, double t);
-  // 8-bit image, channels 1 (grey) or 3 (RGB, interleaved); stride: bytes per row. Pixel spacing
-  // is written as 1 (pixels). Calls faster than image_rate return at once.
+                       const std::vector<Eigen::Vector3i>& triangles, double t);
+  // 8-bit image, channels 1 (grey) or 3 (interleaved; bgr: OpenCV's order, swapped to the RGB
+  // that IMAGE carries); stride: bytes per row (cv::Mat::step). Pixel spacing is written as 1
+  // (pixels). Calls faster than image_rate return at once.
   void publish_image(const std::uint8_t* data, int width, int height, int channels, std::size_t stride,
-                     double t);
+                     double t, bool bgr = false);
 
   // A snapshot of the counters (locks the statistics briefly; not for the servo thread).
   ServerStats stats() const;

@@ -84,7 +84,7 @@ TEST(IgtlExampleClients, ReceiveClientPrintsWhatTheSessionPublishes) {
   std::atomic<bool> stop{false};
   std::thread session([&] {  // a session's publishers at their own rates
     const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {10, 0, 1}, {0, 10, 2}};
-    const std::vector<std::array<int, 3>> f = {{0, 1, 2}};
+    const std::vector<Eigen::Vector3i> f = {{0, 1, 2}};
     std::vector<std::uint8_t> grey(64 * 48, 90);
     Status st;
     st.force = Eigen::Vector3d(0, 0, 0.412);
@@ -127,7 +127,7 @@ TEST(IgtlExampleClients, PolyDataClientGetsTheSurface) {
   REQUIRE_EXAMPLE(exe);
   Server server(any_port());
   const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {10, 0, 1.5}, {0, 10, -2}, {10, 10, 0.25}};
-  const std::vector<std::array<int, 3>> f = {{0, 1, 2}, {1, 3, 2}};
+  const std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {1, 3, 2}};
   server.publish_surface(v, f, 0);
   server.publish_tool(Eigen::Vector3d(1, 2, 3), Eigen::Quaterniond::Identity(), 0);  // not for a query client
   std::this_thread::sleep_for(std::chrono::milliseconds(100));

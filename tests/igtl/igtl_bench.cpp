@@ -45,7 +45,8 @@ double percentile(std::vector<double> v, double p) {
 void report(benchmark::State& state, const std::vector<double>& latency_s) {
   state.counters["p50_ms"] = percentile(latency_s, 0.5) * 1e3;
   state.counters["p99_ms"] = percentile(latency_s, 0.99) * 1e3;
-  state.counters["max_ms"] = latency_s.empty() ? std::nan("") : *std::max_element(latency_s.begin(), latency_s.end()) * 1e3;
+  state.counters["max_ms"] =
+      latency_s.empty() ? std::nan("") : *std::max_element(latency_s.begin(), latency_s.end()) * 1e3;
   state.counters["samples"] = static_cast<double>(latency_s.size());
 }
 
@@ -61,7 +62,9 @@ struct Publisher {
       for (int i = 0; !stop; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
         server.publish_tool(Eigen::Vector3d(i % 100, 0, 50), Eigen::Quaterniond::Identity(), i * 1e-3);
-        longest = std::max(longest, std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
+        longest = std::max(
+            longest,
+            std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count());
         std::this_thread::sleep_for(std::chrono::milliseconds(1));
       }
       longest_call_us = longest;
@@ -96,7 +99,7 @@ void BM_PublishSurface(benchmark::State& state) {  // 1089 vertices, 2048 triang
   c.surface_rate = 1e9;  // every call copies
   bi::Server server(c);
   std::vector<Eigen::Vector3d> v;
-  std::vector<std::array<int, 3>> f;
+  std::vector<Eigen::Vector3i> f;
   for (int y = 0; y < 33; ++y)
     for (int x = 0; x < 33; ++x) v.emplace_back(x, y, 0);
   for (int y = 0; y < 32; ++y)
@@ -122,11 +125,12 @@ void BM_LatencyOwnClientWhileFlooded(benchmark::State& state) {
     bi::Server server(fast_config());
     std::atomic<bool> stop{false};
     std::atomic<std::uint64_t> flood_sent{0};
-    std::thread flood([&] {  // sends TRANSFORMs as fast as TCP takes them (blocks when the server reads no more)
-      TestClient f(server.port());
-      const auto m = TestClient::translation("Flood", 1, 2, 3);
-      while (!stop && f.send_raw(m.data(), m.size())) ++flood_sent;
-    });
+    std::thread flood(
+        [&] {  // sends TRANSFORMs as fast as TCP takes them (blocks when the server reads no more)
+          TestClient f(server.port());
+          const auto m = TestClient::translation("Flood", 1, 2, 3);
+          while (!stop && f.send_raw(m.data(), m.size())) ++flood_sent;
+        });
     std::vector<double> latency;
     double longest = 0;
     {
@@ -250,7 +254,12 @@ void BM_ServoWithIgtlDevice(benchmark::State& state) {
     state.counters["rejected_name"] = static_cast<double>(s.device_rejected_name);
   }
 }
-BENCHMARK(BM_ServoWithIgtlDevice)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ServoWithIgtlDevice)
+    ->Arg(0)
+    ->Arg(1)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "haptic/igtl/server.hpp"
+#include "haptic/igtl/session_feed.hpp"
 #include "tests/igtl/test_client.hpp"
 
 namespace beatsim::igtl {
@@ -101,7 +102,7 @@ TEST(IgtlServer, StreamsWhatTheSessionPublishes) {
   const Eigen::Vector3d tool(12.5, -3.25, 40);
   const Eigen::Quaterniond q(Eigen::AngleAxisd(0.5, Eigen::Vector3d(0, 0, 1)));
   const std::vector<Eigen::Vector3d> v = {{0, 0, 0}, {10, 0, 1}, {0, 10, 2}, {10, 10, 3}};
-  const std::vector<std::array<int, 3>> f = {{0, 1, 2}, {1, 3, 2}};
+  const std::vector<Eigen::Vector3i> f = {{0, 1, 2}, {1, 3, 2}};
   std::vector<std::uint8_t> rgb(8 * 6 * 3);
   for (std::size_t i = 0; i < rgb.size(); ++i) rgb[i] = static_cast<std::uint8_t>(i * 7);
   Status st;
@@ -256,6 +257,50 @@ TEST(IgtlServer, ClientThatDoesNotReadLosesMessagesNotThePublisher) {
   server.publish_image(grey.data(), 320, 240, 1, 320, 0);
   server.publish_tool(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0);
   EXPECT_TRUE(late.receive_type("TRANSFORM", 3.0)) << "a stalled client does not block the others";
+}
+
+TEST(IgtlSessionFeed, ATickRecordBecomesToolContactAndStatus) {
+  Server server(any_port());
+  TestClient client(server.port());
+  ASSERT_TRUE(eventually([&] { return server.stats().clients.size() == 1; }));
+  haptic::HapticSample s;
+  s.time = 2.5;
+  s.stylus = Eigen::Vector3d(3, 4, -1.5);
+  s.proxy = Eigen::Vector3d(3, 4, 0);
+  s.force = Eigen::Vector3d(0, 0, 0.75);
+  s.depth = 1.5;
+  s.contact = true;
+  s.collision = haptic::CollisionMode::paper;
+  s.force_source = haptic::ForceSource::roark;
+  publish_sample(server, s, Rates{1000, 30, 29.5});
+  auto t = client.receive_type("TRANSFORM");
+  ASSERT_TRUE(t);
+  ::igtl::Matrix4x4 m;
+  TestClient::unpack<::igtl::TransformMessage>(*t)->GetMatrix(m);
+  EXPECT_FLOAT_EQ(m[2][3], -1.5f);
+  auto str = client.receive_type("STRING");
+  ASSERT_TRUE(str);
+  const auto kv = key_values(TestClient::unpack<::igtl::StringMessage>(*str)->GetString());
+  EXPECT_EQ(kv.at("collision"), "paper");
+  EXPECT_EQ(kv.at("force_source"), "roark");
+  EXPECT_EQ(kv.at("t_s"), "2.500000");
+  EXPECT_EQ(kv.at("depth_mm"), "1.500000");
+  EXPECT_EQ(kv.at("fem_Hz"), "29.5");
+}
+
+TEST(IgtlServer, BgrFramesAreSentAsRgb) {
+  ServerConfig c = any_port();
+  Server server(c);
+  TestClient client(server.port());
+  ASSERT_TRUE(eventually([&] { return server.stats().clients.size() == 1; }));
+  const std::vector<std::uint8_t> bgr = {10, 20, 30, 40, 50, 60, 0, 0};  // 2 x 1 pixels, stride 8
+  server.publish_image(bgr.data(), 2, 1, 3, 8, 0, true);
+  auto r = client.receive_type("IMAGE");
+  ASSERT_TRUE(r);
+  auto im = TestClient::unpack<::igtl::ImageMessage>(*r);
+  const auto* px = static_cast<const std::uint8_t*>(im->GetScalarPointer());
+  EXPECT_EQ(std::vector<std::uint8_t>(px, px + 6), (std::vector<std::uint8_t>{30, 20, 10, 60, 50, 40}));
+  EXPECT_THROW(server.publish_image(bgr.data(), 2, 1, 4, 8, 0), std::invalid_argument);
 }
 
 }  // namespace
