@@ -175,12 +175,20 @@ std::vector<std::size_t> assignment(std::size_t n, int rank, int size, Split spl
   return mine;
 }
 
-Context::Context(int& argc, char**& argv) {
+Context::Context() {
+  int argc = 0;
+  char** argv = nullptr;
+  init(&argc, &argv);
+}
+
+Context::Context(int& argc, char**& argv) { init(&argc, &argv); }
+
+void Context::init(int* argc, char*** argv) {
 #if BEATSIM_WITH_MPI
   int initialised = 0;
   MPI_Initialized(&initialised);
   if (!initialised && launched_by_mpirun()) {
-    MPI_Init(&argc, &argv);
+    MPI_Init(argc, argv);
     mpi_ = true;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);

@@ -66,6 +66,7 @@ enum class Split { round_robin, blocks };
 class Context {
  public:
   Context(int& argc, char**& argv);
+  Context();  // for a subcommand that has no argc/argv at hand (MPI_Init(nullptr, nullptr))
   ~Context();
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
@@ -74,6 +75,7 @@ class Context {
   bool distributed() const { return mpi_; }
 
  private:
+  void init(int* argc, char*** argv);
   int rank_ = 0, size_ = 1;
   bool mpi_ = false;
 };

@@ -56,7 +56,7 @@ void IgtlDevice::close() {
 }
 
 void IgtlDevice::on_pose(const float (&m)[4][4], double steady_s) {
-  if (!open_ || steady_s < opened_) return;
+  if (steady_s < opened_) return;  // called only while attached, i.e. between open() and close()
   Eigen::Matrix3d r;
   Eigen::Vector3d p;
   for (int i = 0; i < 3; ++i) {

@@ -59,7 +59,7 @@ class DeviceLink {
 class IgtlDevice final : public haptic::Device, private DeviceLink {
  public:
   // Throws std::invalid_argument for a peer that is not an IPv4 address, an empty name, or
-  // non-positive times or rate.
+  // non-positive times or rate. The server must outlive the device.
   IgtlDevice(Server& server, IgtlDeviceConfig config);
   ~IgtlDevice() override;
 

@@ -249,6 +249,7 @@ struct Server::Impl {
   mutable std::mutex mutex;  // guards link and stats (never taken by a publisher)
   DeviceLink* link = nullptr;
   int device_client = -1;  // fd of the client whose pose the device took last (network thread)
+  DeviceLink* device_client_link = nullptr;  // the device that took it
   ServerStats counters;
   std::vector<Client> clients;        // network thread only
   std::vector<ClientStats> snapshot;  // under mutex: clients' counters, refreshed every 20 ms
@@ -434,6 +435,7 @@ bool Server::Impl::handle_message(Client& c, double now) {
   link->on_pose(m, now);
   ++counters.device_accepted;
   device_client = c.fd;
+  device_client_link = link;
   return true;
 }
 
@@ -461,7 +463,7 @@ void Server::Impl::produce(double now, Pacer& pose_pacer, Pacer& status_pacer, P
   Eigen::Vector3d f;
   {
     std::lock_guard<std::mutex> lock(mutex);
-    if (!link || device_client < 0) return;
+    if (!link || device_client < 0 || device_client_link != link) return;
     if (force_pacer.period != 1 / link->force_rate()) force_pacer = Pacer(link->force_rate());
     if (!force_pacer.due(now)) return;
     f = link->force_to_send();

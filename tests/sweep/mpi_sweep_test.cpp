@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "tests/support/test_support.hpp"
@@ -62,7 +63,7 @@ TEST(MpiSweep, TwoRanksWriteWhatTheSerialRunWrites) {
   const Ran serial =
       run("'" + demo + "' '" + yaml.string() + "' '" + (dir / "serial").string() + "'", dir / "serial.log");
   ASSERT_EQ(serial.code, 0) << serial.out;
-  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe -np 2 ";
+  const std::string mpirun = "mpirun --allow-run-as-root --oversubscribe --bind-to none -np 2 ";
   const Ran rr = run(mpirun + "'" + demo + "' '" + yaml.string() + "' '" + (dir / "np2").string() + "'",
                      dir / "np2.log");
   ASSERT_EQ(rr.code, 0) << rr.out;
@@ -73,10 +74,21 @@ TEST(MpiSweep, TwoRanksWriteWhatTheSerialRunWrites) {
   ASSERT_EQ(blocks.code, 0) << blocks.out;
   expect_same_tree(dir / "serial", dir / "np2");
   expect_same_tree(dir / "serial", dir / "blocks");
+  // CPU seconds in the studies: the serial run's, and the busiest rank's (the critical path when
+  // each rank has a core of its own, which a loaded machine does not give).
+  auto cpu = [](const std::string& out) {
+    double most = 0;
+    const std::regex re(R"(cpu ([0-9.]+) s)");
+    for (auto it = std::sregex_iterator(out.begin(), out.end(), re); it != std::sregex_iterator(); ++it)
+      most = std::max(most, std::stod((*it)[1]));
+    return most;
+  };
   std::printf(
-      "sweep speed-up at -np 2 (wall clock with mpirun start-up, shared machine): serial %.2f s, "
-      "np 2 %.2f s, speed-up %.2f\n  serial: %s  np 2:   %s",
-      serial.seconds, rr.seconds, serial.seconds / rr.seconds, serial.out.c_str(), rr.out.c_str());
+      "sweep at -np 2 (shared machine): wall clock with mpirun start-up: serial %.2f s, np 2 %.2f s, "
+      "speed-up %.2f; CPU in the studies: serial %.3f s, busiest rank %.3f s, speed-up %.2f\n"
+      "--- serial:\n%s--- np 2:\n%s",
+      serial.seconds, rr.seconds, serial.seconds / rr.seconds, cpu(serial.out), cpu(rr.out),
+      cpu(serial.out) / cpu(rr.out), serial.out.c_str(), rr.out.c_str());
 }
 
 TEST(MpiSweep, BadSweepFileExitsTwoNamingTheKey) {

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -48,7 +49,10 @@ std::vector<double> solve(double e_mpa, double t_mm, int n, double q) {
   return poisson(rhs);
 }
 
+double study_cpu_s = 0;  // CPU time this rank spent in study()
+
 beatsim::sweep::Output study(std::size_t index, const Configuration& c) {
+  const std::clock_t c0 = std::clock();
   const double e = std::stod(value_of(c, "material.E", "27.2"));
   const double t = std::stod(value_of(c, "geometry.thickness", "1.6"));
   const int n = std::stoi(value_of(c, "mesh.n", "24"));
@@ -67,6 +71,7 @@ beatsim::sweep::Output study(std::size_t index, const Configuration& c) {
   }
   char name[64];
   std::snprintf(name, sizeof name, "cases/%03zu.txt", index);
+  study_cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   return {row, {{name, file}}};
 }
 
@@ -88,6 +93,9 @@ int main(int argc, char** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     const auto outputs = beatsim::sweep::run(mpi, configurations, study, split);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // CPU time of this rank: on a loaded machine the wall clock says little about the split.
+    std::printf("sweep_demo rank %d/%d: cpu %.3f s\n", mpi.rank(), mpi.size(), study_cpu_s);
+    std::fflush(stdout);
     if (mpi.rank() != 0) return 0;
     std::filesystem::create_directories(argv[2]);
     beatsim::sweep::write_files(argv[2], outputs);

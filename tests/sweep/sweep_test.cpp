@@ -87,12 +87,9 @@ TEST(SweepSplit, EveryConfigurationOnExactlyOneRank) {
 }
 
 TEST(SweepRun, SerialRunKeepsConfigurationOrderAndNamesAFailure) {
-  int argc = 1;
-  char name[] = "sweep_test";
-  char* args[] = {name, nullptr};
-  char** argv = args;
-  Context ctx(argc, argv);
+  Context ctx;  // not started by mpirun: one serial rank
   EXPECT_EQ(ctx.size(), 1);
+  EXPECT_FALSE(ctx.distributed());
   const auto configs = expand(parse_sweep("material.E: [1, 2, 3]\nreference: [a, b]\n", "s", kKeys));
   const auto out = run(ctx, configs, [](std::size_t i, const Configuration& c) {
     return Output{std::to_string(i) + ":" + describe(c), {{"f" + std::to_string(i), std::string(i, 'x')}}};
