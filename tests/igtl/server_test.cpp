@@ -8,6 +8,7 @@
 #include <igtlPolyDataMessage.h>
 #include <igtlStringMessage.h>
 #include <igtlTransformMessage.h>
+#include <igtl_util.h>
 
 #include <atomic>
 #include <map>
@@ -199,6 +200,17 @@ TEST(IgtlServer, CorruptTransformBodyClosesThatClient) {
   client.send_raw(m.data(), m.size());
   EXPECT_TRUE(client.closed_by_server());
   EXPECT_EQ(server.stats().closed_bad_body, 1u);
+  // A TRANSFORM of the wrong size (40 bytes, its CRC right) is closed as well.
+  TestClient sized(server.port());
+  std::vector<std::uint8_t> short_body(m.begin(), m.begin() + IGTL_HEADER_SIZE + 40);
+  const std::uint64_t n = 40, crc = ::crc64(short_body.data() + IGTL_HEADER_SIZE, 40, 0ULL);
+  for (int i = 0; i < 8; ++i) {
+    short_body.at(42 + static_cast<std::size_t>(i)) = static_cast<std::uint8_t>(n >> (56 - 8 * i));
+    short_body.at(50 + static_cast<std::size_t>(i)) = static_cast<std::uint8_t>(crc >> (56 - 8 * i));
+  }
+  sized.send_raw(short_body.data(), short_body.size());
+  EXPECT_TRUE(sized.closed_by_server());
+  EXPECT_EQ(server.stats().closed_bad_body, 2u);
 }
 
 TEST(IgtlServer, ClientsBeyondTheBoundAreRefused) {
