@@ -266,6 +266,7 @@ TEST(IgtlServer, ClientThatDoesNotReadLosesMessagesNotThePublisher) {
   ASSERT_EQ(s.clients.size(), 1u);
   EXPECT_GT(s.clients[0].dropped, 0u);
   TestClient late(server.port());
+  ASSERT_TRUE(eventually([&] { return server.stats().clients.size() == 2; }));
   server.publish_image(grey.data(), 320, 240, 1, 320, 0);
   server.publish_tool(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity(), 0);
   EXPECT_TRUE(late.receive_type("TRANSFORM", 3.0)) << "a stalled client does not block the others";
