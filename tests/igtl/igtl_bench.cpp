@@ -206,9 +206,11 @@ BENCHMARK(BM_LatencyReceiveClient)->Iterations(1)->Unit(benchmark::kMillisecond)
 
 // The servo loop at 1 kHz with an IgtlDevice whose master streams TRANSFORMs as fast as TCP takes
 // them, and a second client floods with another name: the servo timing floors. Argument 0: no
-// flooding clients (the baseline on this machine), 1: flooded.
+// flooding clients (the baseline on this machine), 1: flooded, 2: flooded with the servo thread
+// asking for SCHED_FIFO as sessions do (the scheduling counter says whether it got it).
 void BM_ServoWithIgtlDevice(benchmark::State& state) {
   const bool flooded = state.range(0) != 0;
+  const bool realtime = state.range(0) == 2;
   for (auto _ : state) {
     bi::Server server(fast_config());
     bi::IgtlDeviceConfig dc;
@@ -217,7 +219,7 @@ void BM_ServoWithIgtlDevice(benchmark::State& state) {
     haptic::HapticPipeline pipeline(device.limits(), {}, 1e-3);
     haptic::LatestValue<haptic::ContactModel> models;
     haptic::ServoConfig sc;
-    sc.realtime = false;
+    sc.realtime = realtime;
     haptic::ServoLoop loop(device, pipeline, models, sc);
     device.open();
     std::atomic<bool> stop{false};
@@ -252,11 +254,13 @@ void BM_ServoWithIgtlDevice(benchmark::State& state) {
     state.counters["compute_max_us"] = t.compute_us_max;
     state.counters["poses_taken"] = static_cast<double>(s.device_accepted);
     state.counters["rejected_name"] = static_cast<double>(s.device_rejected_name);
+    state.SetLabel(t.scheduling);
   }
 }
 BENCHMARK(BM_ServoWithIgtlDevice)
     ->Arg(0)
     ->Arg(1)
+    ->Arg(2)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
