@@ -2,6 +2,9 @@
 // own classes to what was published; misbehaving clients are closed or throttled and counted
 // while the server keeps serving the others.
 #include <gtest/gtest.h>
+#ifdef __SANITIZE_ADDRESS__
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include <igtlImageMessage.h>
 #include <igtlPointMessage.h>
@@ -140,7 +143,15 @@ TEST(IgtlServer, StreamsWhatTheSessionPublishes) {
   EXPECT_FLOAT_EQ(pos[2], 3);
   auto s = TestClient::unpack<::igtl::StringMessage>(got.at("STRING"));
   EXPECT_EQ(key_values(s->GetString()).at("force_z_N"), "0.412000");
-  auto pd = TestClient::unpack<::igtl::PolyDataMessage>(got.at("POLYDATA"));
+  ::igtl::PolyDataMessage::Pointer pd;
+  {
+#ifdef __SANITIZE_ADDRESS__
+    // OpenIGTLink 1.11's PolyDataMessage::UnpackContent leaks its 80-byte info struct (client side
+    // only: packing, which the server does, does not).
+    __lsan::ScopedDisabler library_leak;
+#endif
+    pd = TestClient::unpack<::igtl::PolyDataMessage>(got.at("POLYDATA"));
+  }
   ASSERT_EQ(pd->GetPoints()->GetNumberOfPoints(), 4);
   float last[3];
   pd->GetPoints()->GetPoint(3, last);
