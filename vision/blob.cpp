@@ -4,14 +4,66 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
+#include "vision/detail/match.hpp"
+
 namespace beatsim::vision {
+namespace {
+
+// Median and clutter of the surround: the pixels 2..4 px outside the blob's box (past the blurred
+// rim, inside the window). Clutter counts those deviating by more than half the blob's contrast.
+void surround_level(const cv::Mat& win, const cv::Rect& box, int extreme, std::vector<unsigned char>& buf,
+                    double& level, double& clutter) {
+  const cv::Rect inner = (box - cv::Point(2, 2) + cv::Size(4, 4));
+  const cv::Rect outer = (box - cv::Point(4, 4) + cv::Size(8, 8)) & cv::Rect(0, 0, win.cols, win.rows);
+  buf.clear();
+  for (int y = outer.y; y < outer.y + outer.height; ++y) {
+    const uchar* px = win.ptr<uchar>(y);
+    const bool row_in = y >= inner.y && y < inner.y + inner.height;
+    for (int x = outer.x; x < outer.x + outer.width; ++x) {
+      if (row_in && x >= inner.x && x < inner.x + inner.width) {
+        x = inner.x + inner.width - 1;
+        continue;
+      }
+      buf.push_back(px[x]);
+    }
+  }
+  if (buf.size() < 8) {  // no room around the blob: the window's edge pixels stand in
+    level = -1;
+    clutter = 0;
+    return;
+  }
+  auto mid = buf.begin() + static_cast<std::ptrdiff_t>(buf.size() / 2);
+  std::nth_element(buf.begin(), mid, buf.end());
+  level = *mid;
+  const double half_contrast = 0.5 * std::abs(level - extreme);
+  int off = 0;
+  for (unsigned char v : buf) off += std::abs(v - level) > half_contrast;
+  clutter = static_cast<double>(off) / static_cast<double>(buf.size());
+}
+
+}  // namespace
+
+const char* polarity_name(Polarity p) {
+  switch (p) {
+    case Polarity::bright:
+      return "bright";
+    case Polarity::dark:
+      return "dark";
+    case Polarity::automatic:
+      break;
+  }
+  return "auto";
+}
 
 void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, BlobWorkspace& ws,
                   std::vector<Blob>& out) {
   out.clear();
   if (gray.type() != CV_8UC1) throw std::invalid_argument("detect_blobs: the image must be 8-bit grey");
+  if (params.polarity == Polarity::automatic)
+    throw std::invalid_argument("detect_blobs: the polarity must be bright or dark (see choose_polarity)");
   roi &= cv::Rect(0, 0, gray.cols, gray.rows);
   if (roi.width < 3 || roi.height < 3) return;
   const cv::Mat win = gray(roi);
@@ -19,36 +71,47 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
   cv::minMaxLoc(win, &lo, &hi);
   if (hi - lo < params.min_contrast) return;
   const bool bright = params.polarity == Polarity::bright;
-  cv::threshold(win, ws.binary, 0, 255,
-                (bright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV) | cv::THRESH_OTSU);
-  // Background level: the mean of the pixels on the background side of the Otsu threshold.
-  double bg_sum = 0;
-  int bg_n = 0;
-  for (int y = 0; y < win.rows; ++y) {
-    const uchar* px = win.ptr<uchar>(y);
-    const uchar* bin = ws.binary.ptr<uchar>(y);
-    for (int x = 0; x < win.cols; ++x)
-      if (!bin[x]) bg_sum += px[x], ++bg_n;
-  }
-  if (bg_n == 0) return;
-  const double background = bg_sum / bg_n;
+  const double t = cv::threshold(win, ws.binary, 0, 255,
+                                 (bright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV) | cv::THRESH_OTSU);
   const int n = cv::connectedComponentsWithStats(ws.binary, ws.labels, ws.stats, ws.centroids, 8, CV_32S);
+  const cv::Rect whole(0, 0, roi.width, roi.height);
   for (int k = 1; k < n; ++k) {
     const int* s = ws.stats.ptr<int>(k);
     const cv::Rect box(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]);
     const double area = s[cv::CC_STAT_AREA];
     if (area < params.min_area || area > params.max_area) continue;
-    if (box.x == 0 || box.y == 0 || box.x + box.width == roi.width || box.y + box.height == roi.height)
-      continue;
-    if (area / box.area() < params.min_fill) continue;
-    const double aspect =
-        static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
-    if (aspect > params.max_aspect) continue;
+    const bool cut =
+        box.x == 0 || box.y == 0 || box.x + box.width == roi.width || box.y + box.height == roi.height;
+    if (cut && !params.keep_cut) continue;
+    if (!cut) {
+      if (area / box.area() < params.min_fill) continue;
+      const double aspect =
+          static_cast<double>(std::max(box.width, box.height)) / std::min(box.width, box.height);
+      if (aspect > params.max_aspect) continue;
+    }
+    // The blob's extreme grey level, and the point reflection of its pixels through its centroid.
+    const double* c = ws.centroids.ptr<double>(k);
+    int extreme = bright ? 0 : 255, mirrored = 0;
+    for (int y = box.y; y < box.y + box.height; ++y) {
+      const int* lab = ws.labels.ptr<int>(y);
+      const uchar* px = win.ptr<uchar>(y);
+      const int my = static_cast<int>(std::lround(2 * c[1] - y));
+      const int* mlab = (my >= 0 && my < roi.height) ? ws.labels.ptr<int>(my) : nullptr;
+      for (int x = box.x; x < box.x + box.width; ++x) {
+        if (lab[x] != k) continue;
+        extreme = bright ? std::max<int>(extreme, px[x]) : std::min<int>(extreme, px[x]);
+        const int mx = static_cast<int>(std::lround(2 * c[0] - x));
+        mirrored += mlab && mx >= 0 && mx < roi.width && mlab[mx] == k;
+      }
+    }
+    double background = 0, clutter = 0;
+    surround_level(win, box, extreme, ws.surround, background, clutter);
+    if (background < 0) background = t;  // a blob filling its window: the threshold stands in
     // Intensity-weighted centroid: weights I - background over the component grown by 2 px, so the
     // blurred rim is counted symmetrically instead of being cut at the threshold (less noise and
     // less bias than thresholded weights); pixels of other components are left out.
     double sw = 0, sx = 0, sy = 0;
-    const cv::Rect grown = (box - cv::Point(2, 2) + cv::Size(4, 4)) & cv::Rect(0, 0, roi.width, roi.height);
+    const cv::Rect grown = (box - cv::Point(2, 2) + cv::Size(4, 4)) & whole;
     for (int y = grown.y; y < grown.y + grown.height; ++y) {
       const int* lab = ws.labels.ptr<int>(y);
       const uchar* px = win.ptr<uchar>(y);
@@ -66,8 +129,47 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
     b.centre = Eigen::Vector2d(roi.x + sx / sw, roi.y + sy / sw);
     b.area = area;
     b.box = box + roi.tl();
+    b.contrast = std::abs(background - extreme);
+    b.symmetry = mirrored / area;
+    b.clutter = clutter;
+    b.cut = cut;
     out.push_back(b);
   }
+}
+
+PolarityChoice choose_polarity(const cv::Mat& gray, const std::vector<Eigen::Vector2d>& seeds, int half,
+                               double gate, BlobParams params, BlobWorkspace& ws) {
+  PolarityChoice choice;
+  params.keep_cut = false;
+  std::vector<Blob> blobs;
+  double spread[2] = {0, 0};
+  for (int p = 0; p < 2; ++p) {
+    params.polarity = p == 0 ? Polarity::bright : Polarity::dark;
+    std::vector<double> areas;
+    for (const Eigen::Vector2d& s : seeds) {
+      const cv::Rect win(static_cast<int>(std::lround(s.x())) - half,
+                         static_cast<int>(std::lround(s.y())) - half, 2 * half + 1, 2 * half + 1);
+      detect_blobs(gray, win, params, ws, blobs);
+      const detail::Match m =
+          detail::nearest_in_gate(blobs, gate, [&](const Blob& b) { return (b.centre - s).norm(); });
+      if (m.unambiguous(1.5)) areas.push_back(blobs[static_cast<std::size_t>(m.best)].area);
+    }
+    (p == 0 ? choice.bright : choice.dark) = static_cast<int>(areas.size());
+    if (areas.empty()) continue;
+    // Relative spread of the areas: median absolute deviation over the median.
+    auto mid = areas.begin() + static_cast<std::ptrdiff_t>(areas.size() / 2);
+    std::nth_element(areas.begin(), mid, areas.end());
+    const double med = *mid;
+    for (double& a : areas) a = std::abs(a - med);
+    std::nth_element(areas.begin(), mid, areas.end());
+    spread[p] = *mid / med;
+  }
+  if (choice.bright == 0 && choice.dark == 0) return choice;
+  if (choice.bright != choice.dark)
+    choice.polarity = choice.bright > choice.dark ? Polarity::bright : Polarity::dark;
+  else
+    choice.polarity = spread[0] <= spread[1] ? Polarity::bright : Polarity::dark;
+  return choice;
 }
 
 }  // namespace beatsim::vision
