@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <regex>
+#include <tuple>
 
 #include "apps/command.hpp"
 #include "mesh/make_mesh.hpp"
@@ -19,6 +20,7 @@ namespace {
 struct TrackArgs {
   std::string mode, rig, left, right, stereo_video, seed, output;
   SceneArgs scene;
+  std::string polarity = "auto";
   bool dark = false;
 };
 
@@ -41,6 +43,74 @@ void check_size(const cv::Mat& img, const vision::StereoRig& rig, const vision::
                              std::to_string(rig.image_height));
 }
 
+vision::Polarity parse_polarity(const TrackArgs& a) {
+  if (a.dark) {
+    if (a.polarity != "auto" && a.polarity != "dark")
+      throw std::invalid_argument("--dark contradicts --polarity " + a.polarity);
+    return vision::Polarity::dark;
+  }
+  if (a.polarity == "auto") return vision::Polarity::automatic;
+  if (a.polarity == "dark") return vision::Polarity::dark;
+  if (a.polarity == "bright") return vision::Polarity::bright;
+  throw std::invalid_argument("--polarity '" + a.polarity + "': expected auto, dark or bright");
+}
+
+// Too few dots is bad input (wrong rig, layout or polarity), not a CSV of invalid rows.
+void require_dots(const TrackArgs& a, const vision::DotTracker& t, int valid, int total, const char* when) {
+  if (2 * valid >= total) return;
+  const char* p = vision::polarity_name(t.polarity());
+  const auto& c = t.polarity_choice();
+  throw vision::ImageError(
+      (a.stereo_video.empty() ? a.left + " / " + a.right : a.stereo_video) + ": only " +
+      std::to_string(valid) + " of " + std::to_string(total) + " dots tracked " + when + " (polarity " + p +
+      (c.bright + c.dark > 0 ? ", chosen by auto: " + std::to_string(c.dark) + " dark vs " +
+                                   std::to_string(c.bright) + " bright blobs at the layout's seeds"
+                             : std::string()) +
+      "). Try: --polarity dark or bright; a rig calibrated for these images (--rig); the scene whose "
+      "dot layout these images show (--scene, --set geometry...)");
+}
+
+std::tuple<int, int, int> track_dots(const TrackArgs& a, const mesh::Scene& scene,
+                                     const vision::Rectifier& rect, vision::StereoSequence& seq,
+                                     std::ofstream& out) {
+  if (scene.kind != mesh::SceneKind::membrane)
+    throw std::invalid_argument(scene.source.string() +
+                                ": dot tracking needs a membrane scene (the dot layout)");
+  const std::vector<int> node_ids = mesh::make_mesh(scene).set("dots");
+  if (node_ids.size() != scene.membrane.dots.size())
+    throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
+  vision::DotTrackerParams params;
+  params.track.blob.polarity = parse_polarity(a);
+  vision::DotTracker tracker(rect, scene.membrane.dots, params);
+  out << "frame,node,x,y,z,valid\n";
+  cv::Mat left, right;
+  int frames = 0, valid = 0, total = 0, partial = 0;
+  while (seq.next(left, right)) {
+    check_size(left, rect.rig(), seq);
+    const vision::TrackedNodes& t = tracker.track(left, right);
+    int here = 0;
+    for (size_t i = 0; i < t.points.size(); ++i) {
+      const auto& p = t.points[i];
+      out << seq.frame() << "," << node_ids[i] << "," << p.world.x() << "," << p.world.y() << ","
+          << p.world.z() << "," << (p.valid ? 1 : 0) << "\n";
+      here += p.valid;
+      partial += tracker.status()[i] == vision::DotStatus::partial;
+    }
+    if (frames == 0) {
+      std::printf("polarity: %s%s\n", vision::polarity_name(tracker.polarity()),
+                  params.track.blob.polarity == vision::Polarity::automatic ? " (auto)" : "");
+      require_dots(a, tracker, here, static_cast<int>(t.points.size()), "in the first frame");
+    }
+    valid += here;
+    total += static_cast<int>(t.points.size());
+    ++frames;
+    std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
+  }
+  if (partial > 0) std::printf("%d partly hidden dot detections flagged invalid\n", partial);
+  if (frames > 0) require_dots(a, tracker, valid, total, "over the run");
+  return {frames, valid, total};
+}
+
 void run(const TrackArgs& a) {
   const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
   const std::string rig_file = a.rig.empty() ? scene.rig.string() : a.rig;
@@ -54,29 +124,7 @@ void run(const TrackArgs& a) {
   cv::Mat left, right;
   int frames = 0, valid = 0, total = 0;
   if (a.mode == "dots") {
-    if (scene.kind != mesh::SceneKind::membrane)
-      throw std::invalid_argument(scene.source.string() +
-                                  ": dot tracking needs a membrane scene (the dot layout)");
-    const std::vector<int> node_ids = mesh::make_mesh(scene).set("dots");
-    if (node_ids.size() != scene.membrane.dots.size())
-      throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
-    vision::DotTrackerParams params;
-    if (a.dark) params.track.blob.polarity = vision::Polarity::dark;
-    vision::DotTracker tracker(rect, scene.membrane.dots, params);
-    out << "frame,node,x,y,z,valid\n";
-    while (seq.next(left, right)) {
-      check_size(left, rig, seq);
-      const vision::TrackedNodes& t = tracker.track(left, right);
-      for (size_t i = 0; i < t.points.size(); ++i) {
-        const auto& p = t.points[i];
-        out << seq.frame() << "," << node_ids[i] << "," << p.world.x() << "," << p.world.y() << ","
-            << p.world.z() << "," << (p.valid ? 1 : 0) << "\n";
-        valid += p.valid;
-        ++total;
-      }
-      ++frames;
-      std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
-    }
+    std::tie(frames, valid, total) = track_dots(a, scene, rect, seq, out);
   } else {
     static const std::regex re("\\s*([-+0-9.eE]+)\\s*,\\s*([-+0-9.eE]+)\\s*");
     std::smatch m;
@@ -116,10 +164,13 @@ const Command command(42, [](CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "track",
       "Track a stereo sequence to world-frame 3-D points (mm), one CSV row per point and frame.\n"
-      "  dots: the membrane's fiducial dots (paper 3.3): blob centroids in the rectified images, identity\n"
-      "        from the scene's dot layout projected through the rig on the first frame, then followed\n"
-      "        with prediction and gating; stereo match along the scanline. CSV frame,node,x,y,z,valid\n"
-      "        (node = the mesh's node id of the dot). A lost dot is valid=0, never guessed.\n"
+      "  dots: the membrane's fiducial dots (paper 3.3): blob centroids in the images as recorded, then\n"
+      "        rectified as points; identity from the scene's dot layout projected through the rig on the\n"
+      "        first frame, then followed with prediction and gating; stereo match along the scanline.\n"
+      "        Dark or bright dots: --polarity auto decides from the first frame and prints its choice.\n"
+      "        CSV frame,node,x,y,z,valid (node = the mesh's node id of the dot). A lost dot, or one only\n"
+      "        partly visible (an instrument over it), is valid=0, never guessed. Fewer than half the\n"
+      "        dots tracked (first frame, or the whole run) is an error (exit 2) with a hint.\n"
       "  ssd:  one point by 20x20 SSD correlation (paper 3.4) from --seed U,V, a pixel of the first left\n"
       "        image as recorded (not rectified). CSV frame,x,y,z,valid.\n"
       "Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png' --right 'right_%04d.png' -o "
@@ -127,7 +178,11 @@ const Command command(42, [](CLI::App& root) {
   cmd->require_subcommand(1);
   CLI::App* dots = cmd->add_subcommand("dots", "Track the membrane's dots");
   add_common(*dots, *args);
-  dots->add_flag("--dark", args->dark, "Dots darker than the membrane (default: brighter)");
+  dots->add_option("--polarity", args->polarity,
+                   "auto (default: decided from the first frame, printed), dark (dots darker than the "
+                   "membrane) or bright")
+      ->capture_default_str();
+  dots->add_flag("--dark", args->dark, "The same as --polarity dark");
   dots->callback([args] {
     args->mode = "dots";
     run(*args);
