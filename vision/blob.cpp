@@ -110,14 +110,23 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
     // Intensity-weighted centroid: weights I - background over the component grown by 2 px, so the
     // blurred rim is counted symmetrically instead of being cut at the threshold (less noise and
     // less bias than thresholded weights); pixels of other components are left out.
+    // A blur skirt falls off monotonically away from the blob: a background pixel weighs no more
+    // than its neighbour one step towards the centroid, so the rising edge of something close by
+    // (the clamping ring beside a rim dot) is not counted.
     double sw = 0, sx = 0, sy = 0;
     const cv::Rect grown = (box - cv::Point(2, 2) + cv::Size(4, 4)) & whole;
+    const auto weight = [&](int x, int y) {
+      const int v = win.ptr<uchar>(y)[x];
+      return bright ? v - background : background - v;
+    };
+    const auto step = [](double d) { return d > 0.5 ? 1 : (d < -0.5 ? -1 : 0); };
     for (int y = grown.y; y < grown.y + grown.height; ++y) {
       const int* lab = ws.labels.ptr<int>(y);
-      const uchar* px = win.ptr<uchar>(y);
       for (int x = grown.x; x < grown.x + grown.width; ++x) {
         if (lab[x] != k && lab[x] != 0) continue;
-        const double w = bright ? px[x] - background : background - px[x];
+        double w = weight(x, y);
+        if (w <= 0) continue;
+        if (lab[x] == 0) w = std::min(w, weight(x - step(x - c[0]), y - step(y - c[1])));
         if (w <= 0) continue;
         sw += w;
         sx += w * x;

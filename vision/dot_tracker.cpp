@@ -76,7 +76,9 @@ void DotTracker::start(const cv::Mat& left, const cv::Mat& right) {
 }
 
 bool DotTracker::whole(const Blob& b, double reference) const {
-  if (b.cut || b.symmetry < params_.min_symmetry || b.clutter > params_.max_clutter) return false;
+  // Digitising a small disc alone costs it some symmetry (its boundary pixels, ~ 1 / radius).
+  if (b.cut || b.symmetry < params_.min_symmetry - 0.5 / std::sqrt(b.area) || b.clutter > params_.max_clutter)
+    return false;
   const double k = params_.partial_area_ratio;
   return !(reference > 0) || (b.area >= k * reference && b.area * k <= reference);
 }

@@ -1,0 +1,156 @@
+// tests/vision/dot_looks_itest.cpp: the dot tracker on membranes it was not tuned on. The twin
+// (its own ray caster, a reference field no estimator shares) renders dark and bright dots, lit
+// by gradients, dimly and brightly, on other backgrounds and rings, with small and large dots; the
+// tracker runs with its defaults (polarity auto). Floor: every dot in every frame, 3-D RMS <= 0.05 mm.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "tests/twin/twin_test_util.hpp"
+#include "vision/dot_tracker.hpp"
+#include "vision/rectify.hpp"
+#include "vision/twin.hpp"
+#include "vision/twin_membrane.hpp"
+#include "vision/twin_rig.hpp"
+
+namespace beatsim::vision {
+namespace {
+
+struct Look {
+  std::string name;
+  bool dark = true;  // the dots' true polarity
+  float dot = 0.08f, rubber = 0.85f, ring = 0.25f, background = 0.55f;
+  double dot_mm = 3.0, ring_mm = 12.0;
+  Lighting light;
+};
+
+Look named(const std::string& name) {
+  Look l;
+  l.name = name;
+  return l;
+}
+
+std::vector<Look> looks() {
+  std::vector<Look> v;
+  v.push_back(named("dark dots on light rubber"));
+  Look bright = named("bright dots on dark rubber");
+  bright.dark = false;
+  bright.dot = 0.92f;
+  bright.rubber = 0.12f;
+  bright.ring = 0.45f;
+  bright.background = 0.3f;
+  v.push_back(bright);
+  Look g = named("dark dots, strong lighting gradient");
+  g.light.gradient_x = 110;
+  g.light.gradient_y = -80;
+  v.push_back(g);
+  Look gb = bright;
+  gb.name = "bright dots, strong lighting gradient";
+  gb.light.gradient_x = -90;
+  gb.light.gradient_y = 90;
+  v.push_back(gb);
+  Look dim = named("dark dots, dim (a third of the light)");
+  dim.light.gain = 0.33;
+  v.push_back(dim);
+  Look glare = bright;
+  glare.name = "bright dots, overexposed (dots saturate)";
+  glare.light.gain = 1.5;
+  glare.light.offset = 25;
+  v.push_back(glare);
+  Look white = named("dark dots, no ring, white background");
+  white.ring_mm = 0;
+  white.background = 0.97f;
+  v.push_back(white);
+  Look black = named("dark dots, wide black ring");
+  black.ring = 0.02f;
+  black.ring_mm = 25;
+  black.background = 0.7f;
+  v.push_back(black);
+  Look small = named("dark dots of 1.5 mm");
+  small.dot_mm = 1.5;
+  v.push_back(small);
+  Look large = bright;
+  large.name = "bright dots of 5 mm";
+  large.dot_mm = 5;
+  v.push_back(large);
+  return v;
+}
+
+// The off-centre dome of the twin floors: zero at the clamped rim, with a small in-plane slide.
+DisplacementField dome(double a, double depth) {
+  return [=](double x, double y) {
+    const double q = 1 - (x * x + y * y) / (a * a);
+    const double bump = std::exp(-((x - 6) * (x - 6) + (y + 4) * (y + 4)) / 400);
+    return Eigen::Vector3d(-0.02 * x * q, -0.02 * y * q, -depth * q * q * bump);
+  };
+}
+
+TEST(DotLooks, EveryDotInEveryFrameWithinTheFloor) {
+  const StereoRig rig = make_twin_rig({});
+  Imaging im;
+  im.supersample = 2;
+  const TwinRenderer renderer(rig, im);
+  const Rectifier rect(rig);
+  int look_id = 0;
+  for (const Look& look : looks()) {
+    ++look_id;
+    TwinMembrane m;
+    m.dots = test::paper_dots();
+    m.dot_albedo = look.dot;
+    m.rubber_albedo = look.rubber;
+    m.ring_albedo = look.ring;
+    m.background_albedo = look.background;
+    m.dot_diameter = look.dot_mm;
+    m.ring_width = look.ring_mm;
+    ASSERT_EQ(m.dots.size(), 31u);
+    DotTracker tracker(rect, m.dots);
+    double sum2 = 0, worst = 0;
+    int n = 0, missing = 0;
+    const int frames = 4;
+    for (int f = 0; f < frames; ++f) {
+      const double depth = 1.5 * f;
+      m.displacement = depth == 0 ? DisplacementField{} : dome(m.radius, depth);
+      const MembraneSurface surface(m);
+      const std::uint64_t seed = static_cast<std::uint64_t>(100 * look_id + f);
+      // The look's lighting, with a small change from frame to frame and camera to camera.
+      const auto lit = [&](std::uint64_t s) {
+        const Lighting j = jittered_lighting(0.03, s);
+        Lighting l = look.light;
+        l.gain *= j.gain;
+        l.offset += j.offset;
+        l.gradient_x += j.gradient_x;
+        l.gradient_y += j.gradient_y;
+        return l;
+      };
+      const StereoImages img = renderer.render(surface, seed, lit(2 * seed), lit(2 * seed + 1));
+      const TrackedNodes& out = tracker.track(img.left, img.right);
+      const auto truth = surface.dot_positions();
+      ASSERT_EQ(out.points.size(), truth.size());
+      int here = 0;
+      for (std::size_t k = 0; k < truth.size(); ++k) {
+        const TrackedPoint& p = out.points[k];
+        if (!p.valid) continue;
+        ++here;
+        const double e = (p.world - truth[k]).norm();
+        worst = std::max(worst, e);
+        sum2 += e * e;
+        ++n;
+      }
+      missing += static_cast<int>(truth.size()) - here;
+      EXPECT_EQ(here, 31) << look.name << ", frame " << f;
+    }
+    EXPECT_EQ(tracker.polarity(), look.dark ? Polarity::dark : Polarity::bright) << look.name;
+    ASSERT_GT(n, 0) << look.name << ": no dot tracked";
+    const double rms = std::sqrt(sum2 / n);
+    std::printf(
+        "%-42s polarity %-6s (votes dark %2d, bright %2d): %3d of %3d tracked, 3-D rms %.4f mm, worst %.4f "
+        "mm\n",
+        look.name.c_str(), polarity_name(tracker.polarity()), tracker.polarity_choice().dark,
+        tracker.polarity_choice().bright, n, n + missing, rms, worst);
+    EXPECT_LE(rms, 0.05) << look.name;
+  }
+}
+
+}  // namespace
+}  // namespace beatsim::vision
