@@ -44,6 +44,98 @@ void surround_level(const cv::Mat& win, const cv::Rect& box, int extreme, std::v
   clutter = static_cast<double>(off) / static_cast<double>(buf.size());
 }
 
+// Otsu's threshold from a 256-bin histogram of n pixels (as cv::threshold's THRESH_OTSU): the
+// level t maximising the between-class variance of {<= t} and {> t}.
+int otsu(const int* hist, int n) {
+  double mu = 0;
+  for (int i = 0; i < 256; ++i) mu += i * static_cast<double>(hist[i]);
+  mu /= n;
+  double q1 = 0, mu1 = 0, best = 0;
+  int t = 0;
+  for (int i = 0; i < 256; ++i) {
+    const double p = static_cast<double>(hist[i]) / n;
+    mu1 *= q1;
+    q1 += p;
+    const double q2 = 1 - q1;
+    if (std::min(q1, q2) < 1e-7 || std::max(q1, q2) > 1 - 1e-7) continue;
+    mu1 = (mu1 + i * p) / q1;
+    const double mu2 = (mu - q1 * mu1) / q2;
+    const double sigma = q1 * q2 * (mu1 - mu2) * (mu1 - mu2);
+    if (sigma > best) best = sigma, t = i;
+  }
+  return t;
+}
+
+int find(std::vector<int>& parent, int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] =
+        parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
+// 8-connected components of the pixels on the dot side of t (bright: > t, dark: <= t), two-pass
+// union-find; labels 1..n in ws.labels (0: background) and their statistics in ws.components.
+int label(const cv::Mat& win, bool bright, int t, BlobWorkspace& ws) {
+  ws.labels.create(win.size(), CV_32S);
+  std::vector<int>& parent = ws.parent;
+  parent.assign(1, 0);
+  for (int y = 0; y < win.rows; ++y) {
+    const uchar* px = win.ptr<uchar>(y);
+    int* lab = ws.labels.ptr<int>(y);
+    const int* up = y > 0 ? ws.labels.ptr<int>(y - 1) : nullptr;
+    for (int x = 0; x < win.cols; ++x) {
+      if (bright ? px[x] <= t : px[x] > t) {
+        lab[x] = 0;
+        continue;
+      }
+      int l = 0;
+      const int nb[4] = {x > 0 ? lab[x - 1] : 0, (up && x > 0) ? up[x - 1] : 0, up ? up[x] : 0,
+                         (up && x + 1 < win.cols) ? up[x + 1] : 0};
+      for (int v : nb) {
+        if (v == 0) continue;
+        if (l == 0) {
+          l = find(parent, v);
+        } else {
+          const int r = find(parent, v);
+          if (r != l) parent[static_cast<std::size_t>(std::max(r, l))] = std::min(r, l), l = std::min(r, l);
+        }
+      }
+      if (l == 0) {
+        l = static_cast<int>(parent.size());
+        parent.push_back(l);
+      }
+      lab[x] = l;
+    }
+  }
+  // Compact the roots to 1..n.
+  std::vector<int>& index = ws.index;
+  index.assign(parent.size(), 0);
+  int n = 0;
+  for (std::size_t i = 1; i < parent.size(); ++i) {
+    // A set's root is its smallest label (unions attach the larger root), so it is indexed first.
+    const int r = find(parent, static_cast<int>(i));
+    index[i] = r == static_cast<int>(i) ? ++n : index[static_cast<std::size_t>(r)];
+  }
+  ws.components.assign(static_cast<std::size_t>(n) + 1, BlobWorkspace::Component{});
+  for (auto& c : ws.components) c.x0 = c.y0 = 1 << 30, c.x1 = c.y1 = -1;
+  for (int y = 0; y < win.rows; ++y) {
+    int* lab = ws.labels.ptr<int>(y);
+    for (int x = 0; x < win.cols; ++x) {
+      if (lab[x] == 0) continue;
+      const int k = index[static_cast<std::size_t>(lab[x])];
+      lab[x] = k;
+      BlobWorkspace::Component& c = ws.components[static_cast<std::size_t>(k)];
+      c.x0 = std::min(c.x0, x), c.x1 = std::max(c.x1, x), c.y0 = std::min(c.y0, y), c.y1 = std::max(c.y1, y);
+      ++c.area;
+      c.sx += x;
+      c.sy += y;
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 const char* polarity_name(Polarity p) {
@@ -67,18 +159,23 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
   roi &= cv::Rect(0, 0, gray.cols, gray.rows);
   if (roi.width < 3 || roi.height < 3) return;
   const cv::Mat win = gray(roi);
-  double lo = 0, hi = 0;
-  cv::minMaxLoc(win, &lo, &hi);
-  if (hi - lo < params.min_contrast) return;
   const bool bright = params.polarity == Polarity::bright;
-  const double t = cv::threshold(win, ws.binary, 0, 255,
-                                 (bright ? cv::THRESH_BINARY : cv::THRESH_BINARY_INV) | cv::THRESH_OTSU);
-  const int n = cv::connectedComponentsWithStats(ws.binary, ws.labels, ws.stats, ws.centroids, 8, CV_32S);
+  int hist[256] = {};
+  for (int y = 0; y < win.rows; ++y) {
+    const uchar* px = win.ptr<uchar>(y);
+    for (int x = 0; x < win.cols; ++x) ++hist[px[x]];
+  }
+  int lo = 0, hi = 255;
+  while (hist[lo] == 0) ++lo;
+  while (hist[hi] == 0) --hi;
+  if (hi - lo < params.min_contrast) return;
+  const int t = otsu(hist, win.rows * win.cols);
+  const int n = label(win, bright, t, ws);
   const cv::Rect whole(0, 0, roi.width, roi.height);
-  for (int k = 1; k < n; ++k) {
-    const int* s = ws.stats.ptr<int>(k);
-    const cv::Rect box(s[cv::CC_STAT_LEFT], s[cv::CC_STAT_TOP], s[cv::CC_STAT_WIDTH], s[cv::CC_STAT_HEIGHT]);
-    const double area = s[cv::CC_STAT_AREA];
+  for (int k = 1; k <= n; ++k) {
+    const BlobWorkspace::Component& s = ws.components[static_cast<std::size_t>(k)];
+    const cv::Rect box(s.x0, s.y0, s.x1 - s.x0 + 1, s.y1 - s.y0 + 1);
+    const double area = s.area;
     if (area < params.min_area || area > params.max_area) continue;
     const bool cut =
         box.x == 0 || box.y == 0 || box.x + box.width == roi.width || box.y + box.height == roi.height;
@@ -90,7 +187,7 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
       if (aspect > params.max_aspect) continue;
     }
     // The blob's extreme grey level, and the point reflection of its pixels through its centroid.
-    const double* c = ws.centroids.ptr<double>(k);
+    const double c[2] = {s.sx / s.area, s.sy / s.area};
     int extreme = bright ? 0 : 255, mirrored = 0;
     for (int y = box.y; y < box.y + box.height; ++y) {
       const int* lab = ws.labels.ptr<int>(y);
@@ -106,7 +203,8 @@ void detect_blobs(const cv::Mat& gray, cv::Rect roi, const BlobParams& params, B
     }
     double background = 0, clutter = 0;
     surround_level(win, box, extreme, ws.surround, background, clutter);
-    if (background < 0) background = t;  // a blob filling its window: the threshold stands in
+    if (background < 0)
+      background = t;  // (grey level)  // a blob filling its window: the threshold stands in
     // Intensity-weighted centroid: weights I - background over the component grown by 2 px, so the
     // blurred rim is counted symmetrically instead of being cut at the threshold (less noise and
     // less bias than thresholded weights); pixels of other components are left out.

@@ -48,7 +48,13 @@ struct Blob {
 
 // Scratch images reused between calls, so tracking a fixed-size window allocates nothing.
 struct BlobWorkspace {
-  cv::Mat binary, labels, stats, centroids;
+  struct Component {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0, area = 0;  // bounding box (inclusive), px^2
+    double sx = 0, sy = 0;                         // sums of x and y
+  };
+  cv::Mat labels;  // CV_32S, the window's component labels (0: background)
+  std::vector<int> parent, index;
+  std::vector<Component> components;
   std::vector<unsigned char> surround;
 };
 

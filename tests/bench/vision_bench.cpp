@@ -1,6 +1,6 @@
-// tests/bench/vision_bench.cpp: vision speed figures (issue 4): the full dot pipeline per stereo
-// frame at 640x480 (remap both, detect, associate, match, triangulate), SSD tracking of one point,
-// and side by side: our blob stage vs cv::SimpleBlobDetector, our scanline SSD vs cv::matchTemplate
+// tests/bench/vision_bench.cpp: vision speed figures: the full dot pipeline per stereo frame at
+// 640x480 (detect in both images, rectify the centroids, associate, match, triangulate), SSD tracking of one
+// point, and side by side: our blob stage vs cv::SimpleBlobDetector, our scanline SSD vs cv::matchTemplate
 // over the whole right image. One OpenCV thread (the floors are per core).
 // Images are drawn here with cv::circle (anti-aliased, sub-pixel) and blurred.
 #include <benchmark/benchmark.h>
@@ -107,12 +107,12 @@ void BM_RemapBothFloatMaps(benchmark::State& state) {
 }
 BENCHMARK(BM_RemapBothFloatMaps)->Unit(benchmark::kMicrosecond);
 
-// Blob stage: ours (31 windows around predictions) vs SimpleBlobDetector on the whole image.
+// Blob stage: ours (31 windows around predictions in the image as recorded: the dot tracker
+// rectifies centroids, not images) vs SimpleBlobDetector on the whole image.
 void BM_BlobStageOurs(benchmark::State& state) {
   cv::setNumThreads(1);
   static DotScene s;
-  cv::Mat l;
-  s.rect.rectify(Side::left, s.left, l);
+  const cv::Mat& l = s.left;
   DotTracker probe(s.rect, s.dots);
   const auto seeds = probe.seeds();
   BlobParams params;
@@ -151,6 +151,30 @@ void BM_BlobStageSimpleBlobDetector(benchmark::State& state) {
   state.counters["blobs"] = static_cast<double>(kp.size());
 }
 BENCHMARK(BM_BlobStageSimpleBlobDetector)->Unit(benchmark::kMicrosecond);
+
+// The dot pipeline's OpenCV counterpart: cv::SimpleBlobDetector on both images of the stereo frame
+// (detection only, no identities, matching or triangulation), to read beside the pipeline above.
+void BM_SimpleBlobDetectorStereoFrame(benchmark::State& state) {
+  cv::setNumThreads(1);
+  static DotScene s;
+  cv::SimpleBlobDetector::Params p;
+  p.filterByColor = true;
+  p.blobColor = 255;
+  p.minArea = 6;
+  p.maxArea = 400;
+  auto det = cv::SimpleBlobDetector::create(p);
+  std::vector<cv::KeyPoint> kl, kr;
+  for (auto _ : state) {
+    det->detect(s.left, kl);
+    det->detect(s.right, kr);
+    benchmark::DoNotOptimize(kr.data());
+  }
+  state.counters["blobs_left"] = static_cast<double>(kl.size());
+  state.counters["blobs_right"] = static_cast<double>(kr.size());
+  state.counters["frames/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SimpleBlobDetectorStereoFrame)->Unit(benchmark::kMicrosecond);
 
 // A textured scene for correlation: blurred noise; the right view is the left shifted by 40 px,
 // with a parallel, distortion-free rig so the rectification is the identity.
