@@ -58,16 +58,18 @@ vision::Polarity parse_polarity(const TrackArgs& a) {
 // Too few dots is bad input (wrong rig, layout or polarity), not a CSV of invalid rows.
 void require_dots(const TrackArgs& a, const vision::DotTracker& t, int valid, int total, const char* when) {
   if (2 * valid >= total) return;
-  const char* p = vision::polarity_name(t.polarity());
+  const bool dark = t.polarity() == vision::Polarity::dark;
   const auto& c = t.polarity_choice();
-  throw vision::ImageError(
-      (a.stereo_video.empty() ? a.left + " / " + a.right : a.stereo_video) + ": only " +
-      std::to_string(valid) + " of " + std::to_string(total) + " dots tracked " + when + " (polarity " + p +
-      (c.bright + c.dark > 0 ? ", chosen by auto: " + std::to_string(c.dark) + " dark vs " +
-                                   std::to_string(c.bright) + " bright blobs at the layout's seeds"
-                             : std::string()) +
-      "). Try: --polarity dark or bright; a rig calibrated for these images (--rig); the scene whose "
-      "dot layout these images show (--scene, --set geometry...)");
+  const std::string vote = c.bright + c.dark > 0
+                               ? ", chosen by auto: " + std::to_string(c.dark) + " dark vs " +
+                                     std::to_string(c.bright) + " bright blobs at the layout's seeds"
+                               : std::string();
+  throw vision::ImageError((a.stereo_video.empty() ? a.left + " / " + a.right : a.stereo_video) + ": only " +
+                           std::to_string(valid) + " of " + std::to_string(total) + " dots tracked " + when +
+                           " (polarity " + vision::polarity_name(t.polarity()) + vote +
+                           "). Try: --polarity " + (dark ? "bright" : "dark") +
+                           "; a rig calibrated for these images (--rig); the scene whose dot layout these "
+                           "images show (--scene, --set geometry...)");
 }
 
 std::tuple<int, int, int> track_dots(const TrackArgs& a, const mesh::Scene& scene,

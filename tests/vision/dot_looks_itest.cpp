@@ -8,6 +8,7 @@
 #include <string>
 
 #include "tests/twin/twin_test_util.hpp"
+#include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
 #include "vision/twin.hpp"
@@ -150,6 +151,67 @@ TEST(DotLooks, EveryDotInEveryFrameWithinTheFloor) {
         tracker.polarity_choice().bright, n, n + missing, rms, worst);
     EXPECT_LE(rms, 0.05) << look.name;
   }
+}
+
+// A wide, strongly verged rig (160 mm baseline, 35 degrees of toe-in, the disc filling the view):
+// the rectified images crop the rim dots, which the cameras see whole. Every dot must still be
+// tracked (the tracker works in the images as recorded).
+TEST(DotLooks, RimDotsThatRectificationWouldCropAreTracked) {
+  TwinRigSpec spec;
+  spec.baseline = 160;
+  spec.lens_focal_mm = 9.5;
+  const StereoRig rig = make_twin_rig(spec);
+  Imaging im;
+  im.supersample = 2;
+  const TwinRenderer renderer(rig, im);
+  const Rectifier rect(rig);
+  TwinMembrane m;
+  m.dots = test::paper_dots();
+  // The precondition that makes this test mean something: some dots leave the rectified views.
+  int cropped = 0;
+  const double r_px = rect.focal() * 1.5 / 250;
+  for (const Eigen::Vector2d& d : m.dots) {
+    const Eigen::Vector3d X(d.x(), d.y(), 0);
+    for (Side side : {Side::left, Side::right}) {
+      const Camera& cam = side == Side::left ? rig.left : rig.right;
+      const Eigen::Vector2d p = rect.to_rectified(
+          side, project(cam, side == Side::left ? world_to_left(rig, X) : world_to_right(rig, X)));
+      cropped += !(p.x() > r_px && p.y() > r_px && p.x() < rect.size().width - r_px &&
+                   p.y() < rect.size().height - r_px);
+    }
+  }
+  ASSERT_GT(cropped, 0) << "the rectified views contain every dot: this rig does not exercise the crop";
+  DotTracker tracker(rect, m.dots);
+  double sum2 = 0;
+  int n = 0;
+  for (int f = 0; f < 3; ++f) {
+    // 1 mm per frame: a disparity change of about 3 px here, inside the 8 px frame-to-frame gate.
+    m.displacement = f == 0 ? DisplacementField{} : dome(m.radius, 1.0 * f);
+    const MembraneSurface surface(m);
+    const StereoImages img = renderer.render(surface, 900 + static_cast<std::uint64_t>(f),
+                                             jittered_lighting(0.03, 7 + 2 * static_cast<std::uint64_t>(f)),
+                                             jittered_lighting(0.03, 8 + 2 * static_cast<std::uint64_t>(f)));
+    const TrackedNodes& out = tracker.track(img.left, img.right);
+    const auto truth = surface.dot_positions();
+    int here = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      if (out.points[k].valid) {
+        ++here;
+        sum2 += (out.points[k].world - truth[k]).squaredNorm();
+        ++n;
+      }
+    EXPECT_EQ(here, 31) << "frame " << f;
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      if (!out.points[k].valid)
+        std::printf("  frame %d: dot %zu at (%.0f, %.0f) mm %s\n", f, k, m.dots[k].x(), m.dots[k].y(),
+                    tracker.status()[k] == DotStatus::partial ? "flagged partial" : "lost");
+  }
+  ASSERT_GT(n, 0);
+  const double rms = std::sqrt(sum2 / n);
+  std::printf(
+      "wide verged rig: %d dot positions outside the rectified views; %d of 93 tracked, 3-D rms %.4f mm\n",
+      cropped, n, rms);
+  EXPECT_LE(rms, 0.05);
 }
 
 }  // namespace
