@@ -109,6 +109,7 @@ std::tuple<int, int, int> track_dots(const TrackArgs& a, const mesh::Scene& scen
     std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
   }
   if (partial > 0) std::printf("%d partly hidden dot detections flagged invalid\n", partial);
+  if (frames > 0 && 2 * valid < total) std::cerr << "\n";  // end the progress line before the error
   if (frames > 0) require_dots(a, tracker, valid, total, "over the run");
   return {frames, valid, total};
 }
