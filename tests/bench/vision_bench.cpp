@@ -162,11 +162,14 @@ void BM_SimpleBlobDetectorStereoFrame(benchmark::State& state) {
   p.blobColor = 255;
   p.minArea = 6;
   p.maxArea = 400;
-  auto det = cv::SimpleBlobDetector::create(p);
+  // One detector per camera. Measured here (OpenCV 4.6, loaded machine): detecting in the two
+  // views in turn costs about ten times two calls on one view (BM_BlobStageSimpleBlobDetector is
+  // the one-view figure); the cause (allocation pattern?) was not investigated, so read both.
+  auto det_l = cv::SimpleBlobDetector::create(p), det_r = cv::SimpleBlobDetector::create(p);
   std::vector<cv::KeyPoint> kl, kr;
   for (auto _ : state) {
-    det->detect(s.left, kl);
-    det->detect(s.right, kr);
+    det_l->detect(s.left, kl);
+    det_r->detect(s.right, kr);
     benchmark::DoNotOptimize(kr.data());
   }
   state.counters["blobs_left"] = static_cast<double>(kl.size());
