@@ -76,6 +76,33 @@ TEST(DotPartial, AHalfHiddenDotIsFlaggedAndNoDotIsMislocated) {
   }
 }
 
+// Hidden in the right view only: the stereo match is flagged, the left track is kept.
+TEST(DotPartial, HalfHiddenInTheRightViewOnlyIsFlagged) {
+  const std::size_t k = 8;
+  for (int grey : {40, 255}) {
+    Scene s;
+    DotTracker tracker(s.rect, s.layout);
+    auto [l0, r0] = s.frame(false);
+    tracker.track(l0, r0);
+    auto [l, r] = s.frame(false);
+    const Eigen::Vector3d xr = world_to_right(s.rig, s.truth[k]);
+    occlude(r, project(s.rig.right, xr), 1.5 * s.rig.right.K(0, 0) / xr.z(), 0.5, grey);
+    const TrackedNodes& out = tracker.track(l, r);
+    EXPECT_FALSE(out.points[k].valid) << "occluder " << grey;
+    // An occluder like the background leaves a half dot (flagged partial); a bright one merges
+    // with the dot into a blob that is not the dot (lost). Neither is located.
+    if (grey == 40) {
+      EXPECT_EQ(tracker.status()[k], DotStatus::partial);
+    }
+    EXPECT_NE(tracker.status()[k], DotStatus::tracked) << "occluder " << grey;
+    // Uncovered again, it is tracked at once under its own identity.
+    auto [l2, r2] = s.frame(false);
+    const TrackedPoint& back = tracker.track(l2, r2).points[k];
+    ASSERT_TRUE(back.valid);
+    EXPECT_LT((back.world - s.truth[k]).norm(), 0.2);
+  }
+}
+
 // The check above can fail: with the partial-blob tests switched off the half-hidden dot is
 // accepted and lands far from the truth.
 TEST(DotPartial, WithoutTheWholeBlobTestsAHalfDotIsMislocated) {
