@@ -179,7 +179,11 @@ const Command command(42, [](CLI::App& root) {
       "Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png' --right 'right_%04d.png' -o "
       "tracks.csv");
   cmd->require_subcommand(1);
-  CLI::App* dots = cmd->add_subcommand("dots", "Track the membrane's dots");
+  CLI::App* dots = cmd->add_subcommand(
+      "dots",
+      "Track the membrane's dots (world mm; dark or bright dots, found from the first frame unless\n"
+      "--polarity says). Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png'\n"
+      "--right 'right_%04d.png' -o dots.csv");
   add_common(*dots, *args);
   dots->add_option("--polarity", args->polarity,
                    "auto (default: decided from the first frame, printed), dark (dots darker than the "
