@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iostream>
 #include <regex>
+#include <tuple>
 
 #include "apps/command.hpp"
 #include "mesh/make_mesh.hpp"
@@ -19,6 +20,7 @@ namespace {
 struct TrackArgs {
   std::string mode, rig, left, right, stereo_video, seed, output;
   SceneArgs scene;
+  std::string polarity = "auto";
   bool dark = false;
   std::string seed_file;  // ssd: many seeds, one U,V per line
 };
@@ -113,6 +115,77 @@ void track_ssd(const TrackArgs& a, const vision::StereoRig& rig, const vision::R
   }
 }
 
+vision::Polarity parse_polarity(const TrackArgs& a) {
+  if (a.dark) {
+    if (a.polarity != "auto" && a.polarity != "dark")
+      throw std::invalid_argument("--dark contradicts --polarity " + a.polarity);
+    return vision::Polarity::dark;
+  }
+  if (a.polarity == "auto") return vision::Polarity::automatic;
+  if (a.polarity == "dark") return vision::Polarity::dark;
+  if (a.polarity == "bright") return vision::Polarity::bright;
+  throw std::invalid_argument("--polarity '" + a.polarity + "': expected auto, dark or bright");
+}
+
+// Too few dots is bad input (wrong rig, layout or polarity), not a CSV of invalid rows.
+void require_dots(const TrackArgs& a, const vision::DotTracker& t, int valid, int total, const char* when) {
+  if (2 * valid >= total) return;
+  const bool dark = t.polarity() == vision::Polarity::dark;
+  const auto& c = t.polarity_choice();
+  const std::string vote = c.bright + c.dark > 0
+                               ? ", chosen by auto: " + std::to_string(c.dark) + " dark vs " +
+                                     std::to_string(c.bright) + " bright blobs at the layout's seeds"
+                               : std::string();
+  throw vision::ImageError((a.stereo_video.empty() ? a.left + " / " + a.right : a.stereo_video) + ": only " +
+                           std::to_string(valid) + " of " + std::to_string(total) + " dots tracked " + when +
+                           " (polarity " + vision::polarity_name(t.polarity()) + vote +
+                           "). Try: --polarity " + (dark ? "bright" : "dark") +
+                           "; a rig calibrated for these images (--rig); the scene whose dot layout these "
+                           "images show (--scene, --set geometry...)");
+}
+
+std::tuple<int, int, int> track_dots(const TrackArgs& a, const mesh::Scene& scene,
+                                     const vision::Rectifier& rect, vision::StereoSequence& seq,
+                                     std::ofstream& out) {
+  if (scene.kind != mesh::SceneKind::membrane)
+    throw std::invalid_argument(scene.source.string() +
+                                ": dot tracking needs a membrane scene (the dot layout)");
+  const std::vector<int> node_ids = mesh::make_mesh(scene).set("dots");
+  if (node_ids.size() != scene.membrane.dots.size())
+    throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
+  vision::DotTrackerParams params;
+  params.track.blob.polarity = parse_polarity(a);
+  vision::DotTracker tracker(rect, scene.membrane.dots, params);
+  out << "frame,node,x,y,z,valid\n";
+  cv::Mat left, right;
+  int frames = 0, valid = 0, total = 0, partial = 0;
+  while (seq.next(left, right)) {
+    check_size(left, rect.rig(), seq);
+    const vision::TrackedNodes& t = tracker.track(left, right);
+    int here = 0;
+    for (size_t i = 0; i < t.points.size(); ++i) {
+      const auto& p = t.points[i];
+      out << seq.frame() << "," << node_ids[i] << "," << p.world.x() << "," << p.world.y() << ","
+          << p.world.z() << "," << (p.valid ? 1 : 0) << "\n";
+      here += p.valid;
+      partial += tracker.status()[i] == vision::DotStatus::partial;
+    }
+    if (frames == 0) {
+      std::printf("polarity: %s%s\n", vision::polarity_name(tracker.polarity()),
+                  params.track.blob.polarity == vision::Polarity::automatic ? " (auto)" : "");
+      require_dots(a, tracker, here, static_cast<int>(t.points.size()), "in the first frame");
+    }
+    valid += here;
+    total += static_cast<int>(t.points.size());
+    ++frames;
+    std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
+  }
+  if (partial > 0) std::printf("%d partly hidden dot detections flagged invalid\n", partial);
+  if (frames > 0 && 2 * valid < total) std::cerr << "\n";  // end the progress line before the error
+  if (frames > 0) require_dots(a, tracker, valid, total, "over the run");
+  return {frames, valid, total};
+}
+
 void run(const TrackArgs& a) {
   const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
   const std::string rig_file = a.rig.empty() ? scene.rig.string() : a.rig;
@@ -126,29 +199,7 @@ void run(const TrackArgs& a) {
   cv::Mat left, right;
   int frames = 0, valid = 0, total = 0;
   if (a.mode == "dots") {
-    if (scene.kind != mesh::SceneKind::membrane)
-      throw std::invalid_argument(scene.source.string() +
-                                  ": dot tracking needs a membrane scene (the dot layout)");
-    const std::vector<int> node_ids = mesh::make_mesh(scene).set("dots");
-    if (node_ids.size() != scene.membrane.dots.size())
-      throw std::runtime_error("the mesh's dots set does not match the scene's dot layout");
-    vision::DotTrackerParams params;
-    if (a.dark) params.track.blob.polarity = vision::Polarity::dark;
-    vision::DotTracker tracker(rect, scene.membrane.dots, params);
-    out << "frame,node,x,y,z,valid\n";
-    while (seq.next(left, right)) {
-      check_size(left, rig, seq);
-      const vision::TrackedNodes& t = tracker.track(left, right);
-      for (size_t i = 0; i < t.points.size(); ++i) {
-        const auto& p = t.points[i];
-        out << seq.frame() << "," << node_ids[i] << "," << p.world.x() << "," << p.world.y() << ","
-            << p.world.z() << "," << (p.valid ? 1 : 0) << "\n";
-        valid += p.valid;
-        ++total;
-      }
-      ++frames;
-      std::cerr << "\rtrack dots: frame " << seq.frame() << std::flush;
-    }
+    std::tie(frames, valid, total) = track_dots(a, scene, rect, seq, out);
   } else {
     track_ssd(a, rig, rect, seq, out, frames, valid, total);
   }
@@ -171,10 +222,13 @@ const Command command(42, [](CLI::App& root) {
   CLI::App* cmd = root.add_subcommand(
       "track",
       "Track a stereo sequence to world-frame 3-D points (mm), one CSV row per point and frame.\n"
-      "  dots: the membrane's fiducial dots (paper 3.3): blob centroids in the rectified images, identity\n"
-      "        from the scene's dot layout projected through the rig on the first frame, then followed\n"
-      "        with prediction and gating; stereo match along the scanline. CSV frame,node,x,y,z,valid\n"
-      "        (node = the mesh's node id of the dot). A lost dot is valid=0, never guessed.\n"
+      "  dots: the membrane's fiducial dots (paper 3.3): blob centroids in the images as recorded, then\n"
+      "        rectified as points; identity from the scene's dot layout projected through the rig on the\n"
+      "        first frame, then followed with prediction and gating; stereo match along the scanline.\n"
+      "        Dark or bright dots: --polarity auto decides from the first frame and prints its choice.\n"
+      "        CSV frame,node,x,y,z,valid (node = the mesh's node id of the dot). A lost dot, or one only\n"
+      "        partly visible (an instrument over it), is valid=0, never guessed. Fewer than half the\n"
+      "        dots tracked (first frame, or the whole run) is an error (exit 2) with a hint.\n"
       "  ssd:  points by 20x20 SSD correlation (paper 3.4) from --seed U,V, a pixel of the first left\n"
       "        image as recorded (not rectified), or --seed-file FILE with one U,V per line (# comments).\n"
       "        Drift-free: the first frame's template re-anchors every frame (Matthews et al. 2004).\n"
@@ -182,9 +236,17 @@ const Command command(42, [](CLI::App& root) {
       "Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png' --right 'right_%04d.png' -o "
       "tracks.csv");
   cmd->require_subcommand(1);
-  CLI::App* dots = cmd->add_subcommand("dots", "Track the membrane's dots");
+  CLI::App* dots = cmd->add_subcommand(
+      "dots",
+      "Track the membrane's dots (world mm; dark or bright dots, found from the first frame unless\n"
+      "--polarity says). Example: beatsim track dots --rig rig.yaml --left 'left_%04d.png'\n"
+      "--right 'right_%04d.png' -o dots.csv");
   add_common(*dots, *args);
-  dots->add_flag("--dark", args->dark, "Dots darker than the membrane (default: brighter)");
+  dots->add_option("--polarity", args->polarity,
+                   "auto (default: decided from the first frame, printed), dark (dots darker than the "
+                   "membrane) or bright")
+      ->capture_default_str();
+  dots->add_flag("--dark", args->dark, "The same as --polarity dark");
   dots->callback([args] {
     args->mode = "dots";
     run(*args);
