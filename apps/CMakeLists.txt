@@ -9,3 +9,7 @@ if(BEATSIM_WITH_VTK)
   target_compile_definitions(beatsim PRIVATE BEATSIM_WITH_VTK=1)
 endif()
 beatsim_flags(beatsim)
+
+# Libraries beside the commands.
+add_subdirectory(reference)
+target_link_libraries(beatsim PRIVATE beatsim::reference)
