@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "apps/command.hpp"
 #include "apps/reference/reference.hpp"
@@ -25,7 +26,7 @@ struct ReferenceArgs {
   std::string material = "linear";
   std::string out = "reference.csv";
   bool field = true;
-  int level = 2;
+  int level = 1;
   std::string cache;
   std::string ship;
 };
@@ -89,20 +90,27 @@ reference::ReferenceProblem problem_of(const ReferenceArgs& a) {
   return p;
 }
 
-// The results the experiments need, made by one command: linear and NLGEOM, centre and (15, 10),
-// depths 0:0.5:5, on the built-in membrane (scene overrides apply).
+// The results the experiments need, made by one command: linear and NLGEOM at --level, and the
+// linear ones again at the finest level 4, centre and (15, 10), depths 0:0.5:5, on the scene.
 void ship(const ReferenceArgs& a) {
   fs::create_directories(a.ship);
+  struct Run {
+    bool nonlinear;
+    int level;
+    std::string suffix;
+  };
+  const std::vector<Run> runs{
+      {false, a.level, "_linear"}, {true, a.level, "_nlgeom"}, {false, 4, "_linear_level4"}};
   for (const auto& [tip, tag] : {std::pair{"0,0", "centre"}, std::pair{"15,10", "15_10"}})
-    for (bool nonlinear : {false, true}) {
+    for (const Run& run : runs) {
       ReferenceArgs one = a;
       one.tip = tip;
       one.depth = "0:0.5:5";
-      one.nonlinear = nonlinear;
+      one.nonlinear = run.nonlinear;
       one.material = "linear";
+      one.level = run.level;
       const auto result = reference::solve(problem_of(one), run_options(a));
-      const fs::path file =
-          fs::path(a.ship) / ("membrane_" + std::string(tag) + (nonlinear ? "_nlgeom" : "_linear") + ".csv");
+      const fs::path file = fs::path(a.ship) / ("membrane_" + std::string(tag) + run.suffix + ".csv");
       reference::write_csv(result, file);
       std::cerr << "reference: wrote " << file.string() << "\n";
     }
@@ -153,11 +161,16 @@ const Command command(22, [](CLI::App& root) {
   cmd->add_option("-o,--output", args->out, "CSV file; the .pvd and NAME_vtu/ go beside it")
       ->capture_default_str();
   cmd->add_flag("!--no-field", args->field, "Skip the .vtu/.pvd displacement field");
-  cmd->add_option("--level", args->level, "Reference mesh level 1 (coarse) to 4 (fine); 2 converges to 0.1 %")
+  cmd->add_option(
+         "--level", args->level,
+         "Reference mesh level 1 (coarse; the shipped NLGEOM results) to 4 (fine). Linear force at 5 mm, "
+         "centre: level 1 is 1.24 % above level 4, level 3 0.11 % (assets/reference/README.md)")
       ->capture_default_str();
   cmd->add_option("--cache", args->cache, "Cache folder (default $BEATSIM_REFERENCE_CACHE or ~/.cache/...)");
-  cmd->add_option("--ship", args->ship,
-                  "Solve the shipped set (linear and NLGEOM at 0,0 and 15,10, depths 0:0.5:5) into DIR");
+  cmd->add_option(
+      "--ship", args->ship,
+      "Solve the shipped set into DIR: at 0,0 and 15,10, depths 0:0.5:5, linear and NLGEOM at --level, "
+      "and linear at level 4");
   cmd->callback([args] { run(*args); });
 });
 

@@ -71,6 +71,7 @@ int run_ccx(const fs::path& dir, const RunOptions& o) {
       // The .cvg gains a line per Newton iteration: step, increment, attempt, iteration, ...
       std::string cvg = tail(slurp(dir / "deck.cvg"), 1);
       while (!cvg.empty() && (cvg.back() == '\n' || cvg.back() == ' ')) cvg.pop_back();
+      cvg.erase(0, cvg.find_first_not_of('\n'));
       const double secs = std::chrono::duration<double>(now - start).count();
       o.progress("  CalculiX running " + std::to_string(static_cast<int>(secs)) +
                  " s; last iteration (step inc attempt iter contact resid% corr%...):" + cvg.substr(0, 60));

@@ -38,7 +38,9 @@ struct ReferenceProblem {
   std::vector<double> levels;  // ascending, >= 0, the last > 0 (depth mm or force N, see Load)
   bool nonlinear = false;      // geometric nonlinearity (CalculiX NLGEOM), one run with continuation
   Material material = Material::linear_elastic;
-  int mesh_level = 2;  // 1 (coarse) .. 4 (fine); see mesh_size()
+  // 1 (coarse, the shipped NLGEOM level) .. 4 (fine); see mesh_size(). The linear centre force
+  // at 5 mm changes by -0.87 %, -0.25 % and -0.11 % from level to level (assets/reference).
+  int mesh_level = 1;
 };
 
 // Element counts of the structured half-disc mesh of a level.

@@ -120,3 +120,4 @@ BENCHMARK(BM_PeerTiming)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 }  // namespace beatsim
+BENCHMARK_MAIN();

@@ -64,5 +64,33 @@ TEST(ClosedForm, ThinPlateWithABondedRigidTipMatchesKirchhoff) {
   EXPECT_EQ(again.rows[1].force_N, r.rows[1].force_N);
 }
 
+// Centre deflection of a Kirchhoff clamped plate under a total load P spread uniformly over a
+// central disc of radius c: the clamped-plate ring load's centre deflection
+// P (a^2 - r^2 + 2 r^2 ln(r/a)) / (16 pi D) (Roark, Table 11.2) integrated over the disc.
+double patch_centre_deflection(double a, double c, double t, double E, double nu, double P) {
+  const double D = E * t * t * t / (12 * (1 - nu * nu));
+  return P / (16 * std::numbers::pi * D) * (a * a - 0.75 * c * c + c * c * std::log(c / a));
+}
+
+TEST(ClosedForm, ThinPlateUnderAPressurePatchMatchesKirchhoff) {
+  REQUIRE_CCX();
+  ReferenceProblem p;
+  p.membrane.thickness = 0.39;
+  p.load = Load::pressure_patch;
+  p.levels = {1e-4};  // N: a deflection far below t
+  RunOptions o;
+  o.cache_dir = test::scratch_dir("cache");
+  const ReferenceResult r = solve(p, o);
+  ASSERT_EQ(r.rows.size(), 1u);
+  // The force read back is what the rim carries: the pressure times the footprint's area as
+  // meshed (curved quadratic faces; within a fraction of a per cent of pi c^2).
+  EXPECT_NEAR(r.rows[0].force_N / 1e-4, 1.0, 0.005);
+  const double want = patch_centre_deflection(39, p.tip_radius, 0.39, 27.2, 0.45, r.rows[0].force_N);
+  std::printf("thin plate, pressure patch: CalculiX %.6g mm, Kirchhoff %.6g mm (%+.2f %%)\n",
+              r.rows[0].tip_deflection_mm, want, 100 * (r.rows[0].tip_deflection_mm / want - 1));
+  // Level 1 is about 1 % too stiff (assets/reference/README.md, convergence), so 2 %.
+  EXPECT_NEAR(r.rows[0].tip_deflection_mm / want, 1.0, 0.02);
+}
+
 }  // namespace
 }  // namespace beatsim::reference

@@ -30,7 +30,9 @@ TEST(Shipped, EveryFileMatchesTheDeckTheWriterMakesToday) {
   for (const auto& [file, x, y, nl] : {std::tuple{"membrane_centre_linear.csv", 0.0, 0.0, false},
                                        std::tuple{"membrane_centre_nlgeom.csv", 0.0, 0.0, true},
                                        std::tuple{"membrane_15_10_linear.csv", 15.0, 10.0, false},
-                                       std::tuple{"membrane_15_10_nlgeom.csv", 15.0, 10.0, true}}) {
+                                       std::tuple{"membrane_15_10_nlgeom.csv", 15.0, 10.0, true},
+                                       std::tuple{"membrane_centre_linear_level4.csv", 0.0, 0.0, false},
+                                       std::tuple{"membrane_15_10_linear_level4.csv", 15.0, 10.0, false}}) {
     ASSERT_TRUE(std::filesystem::exists(asset(file))) << asset(file);
     const ReferenceResult r = read_csv(asset(file));
     const ReferenceProblem p = shipped_problem(x, y, nl, r.problem.mesh_level);
@@ -39,7 +41,11 @@ TEST(Shipped, EveryFileMatchesTheDeckTheWriterMakesToday) {
     const auto found = shipped(p);
     ASSERT_TRUE(found.has_value()) << file;
     ASSERT_EQ(found->rows.size(), 11u);
-    EXPECT_EQ(found->rows[10].force_N, r.rows[10].force_N);
+    // The lookup returns the finest level shipped for the problem.
+    EXPECT_EQ(found->problem.mesh_level, nl ? r.problem.mesh_level : 4) << file;
+    if (found->problem.mesh_level == r.problem.mesh_level) {
+      EXPECT_EQ(found->rows[10].force_N, r.rows[10].force_N);
+    }
   }
   ReferenceProblem other =
       shipped_problem(0, 0, false, read_csv(asset("membrane_centre_linear.csv")).problem.mesh_level);
