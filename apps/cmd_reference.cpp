@@ -94,6 +94,7 @@ reference::ReferenceProblem problem_of(const ReferenceArgs& a) {
 // linear ones again at the finest level 4, centre and (15, 10), depths 0:0.5:5, on the scene.
 void ship(const ReferenceArgs& a) {
   fs::create_directories(a.ship);
+  const std::vector<Eigen::Vector2d> dots = mesh::load_scene(a.scene.scene, a.scene.overrides).membrane.dots;
   struct Run {
     bool nonlinear;
     int level;
@@ -110,9 +111,11 @@ void ship(const ReferenceArgs& a) {
       one.material = "linear";
       one.level = run.level;
       const auto result = reference::solve(problem_of(one), run_options(a));
-      const fs::path file = fs::path(a.ship) / ("membrane_" + std::string(tag) + run.suffix + ".csv");
-      reference::write_csv(result, file);
-      std::cerr << "reference: wrote " << file.string() << "\n";
+      const std::string base = (fs::path(a.ship) / ("membrane_" + std::string(tag) + run.suffix)).string();
+      reference::write_csv(result, base + ".csv");
+      // The dots' displacements beside the forces, for a twin that renders the reference.
+      reference::write_points_csv(reference::point_displacements(result, dots), base + "_dots.csv");
+      std::cerr << "reference: wrote " << base << ".csv and " << base << "_dots.csv\n";
     }
 }
 

@@ -145,7 +145,9 @@ std::optional<ReferenceResult> shipped(const ReferenceProblem& problem, const fs
     std::vector<ReferenceResult> all;
     if (fs::is_directory(dir))
       for (const auto& entry : fs::directory_iterator(dir))
-        if (entry.path().extension() == ".csv") all.push_back(read_csv(entry.path()));
+        if (const std::string name = entry.path().filename().string();
+            entry.path().extension() == ".csv" && name.find("_dots.csv") == std::string::npos)
+          all.push_back(read_csv(entry.path()));
     it = loaded.emplace(dir, std::move(all)).first;
   }
   for (int level = 4; level >= 1; --level) {  // the finest level shipped

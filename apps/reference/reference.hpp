@@ -76,6 +76,24 @@ void write_csv(const ReferenceResult& result, const std::filesystem::path& file)
 // Reads what write_csv writes. Throws std::invalid_argument naming the file and the line.
 ReferenceResult read_csv(const std::filesystem::path& file);
 
+// Displacements (mm, world frame) of top-face points at each row of a result, e.g. the scene's
+// fiducial dots: what a twin renders without running CalculiX when shipped beside the forces.
+struct PointDisplacements {
+  std::string deck_hash;
+  std::vector<double> levels;                  // the problem's levels
+  std::vector<Eigen::Vector2d> points;         // rest positions x, y (mm)
+  std::vector<Eigen::MatrixX3d> displacement;  // per level, #points by 3
+};
+// Needs has_field().
+PointDisplacements point_displacements(const ReferenceResult& result,
+                                       const std::vector<Eigen::Vector2d>& points);
+// CSV "# deck_hash=<hash>", then depth_mm,point,x_mm,y_mm,ux_mm,uy_mm,uz_mm.
+void write_points_csv(const PointDisplacements& points, const std::filesystem::path& file);
+PointDisplacements read_points_csv(const std::filesystem::path& file);
+// Like shipped(), for the *_dots.csv files.
+std::optional<PointDisplacements> shipped_points(const ReferenceProblem& problem,
+                                                 const std::filesystem::path& dir = shipped_dir());
+
 // The full disc (the half model and its mirror image) as linear tetrahedra on the quadratic
 // mesh's corner nodes, node set "top", with the world-frame displacement of each row.
 // Needs has_field().

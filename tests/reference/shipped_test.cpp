@@ -66,6 +66,26 @@ TEST(Shipped, NonlinearStiffensAndOffCentreIsStiffer) {
   }
 }
 
+TEST(Shipped, DotDisplacementsMatchTheirDeckAndThePushedTip) {
+  const auto scene = mesh::load_scene("membrane");
+  for (bool nl : {false, true}) {
+    const ReferenceProblem p =
+        shipped_problem(0, 0, nl, read_csv(asset("membrane_centre_linear.csv")).problem.mesh_level);
+    const auto dots = shipped_points(p);
+    ASSERT_TRUE(dots.has_value()) << "no shipped *_dots.csv for the centre, nonlinear " << nl;
+    ASSERT_EQ(dots->points.size(), scene.membrane.dots.size());
+    ASSERT_EQ(dots->levels.size(), 11u);
+    for (std::size_t k = 0; k < dots->points.size(); ++k) {
+      const auto& u = dots->displacement[10];
+      EXPECT_LE(u(static_cast<Eigen::Index>(k), 2), 1e-9) << "the membrane only sinks, dot " << k;
+      EXPECT_GE(u(static_cast<Eigen::Index>(k), 2), -5 - 1e-9) << "nothing sinks below the tip, dot " << k;
+      if (dots->points[k].norm() < 1e-9) {
+        EXPECT_NEAR(u(static_cast<Eigen::Index>(k), 2), -5, 1e-6) << "the dot under the tip follows it";
+      }
+    }
+  }
+}
+
 TEST(Shipped, ALinearDeckSolvedAgainUnchangedGivesTheShippedNumbers) {
   if (std::system("command -v ccx >/dev/null 2>&1") != 0) {
     std::fprintf(stderr, "\n*** SKIPPED: CalculiX (ccx, package calculix-ccx) is missing ***\n");
