@@ -1,10 +1,10 @@
 beatsim_test(NAME haptic_unit_tests LABEL unit
   SOURCES collision_test.cpp rendering_test.cpp modes_test.cpp
   DEPS beatsim::haptic)
-# Replaces the global operator new (allocation counting), so it is its own executable.
+# Interposes malloc and operator new (allocation counting), so it is its own executable.
 beatsim_test(NAME haptic_runtime_tests LABEL unit
   SOURCES servo_loop_test.cpp
-  DEPS beatsim::haptic)
+  DEPS beatsim::haptic beatsim_allocation_counter)
 # The session's fem and vision stages: local models against a full FEM re-solve, the dot tracker
 # on the twin loop, a tracked session (meshes and renders: integration).
 beatsim_test(NAME haptic_fem_tests LABEL integration

@@ -9,7 +9,6 @@
 #include <atomic>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <numbers>
 #include <random>
 #include <set>
@@ -26,24 +25,7 @@
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
 #include "test_surfaces.hpp"
-
-// Counts heap allocations made by threads that set t_counting. The replaced operators pair
-// malloc with free; GCC 12 cannot see that through inlining and warns of a mismatch.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-namespace {
-thread_local bool t_counting = false;
-std::atomic<std::uint64_t> g_allocations{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  if (t_counting) g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#include "tests/support/allocation_counter.hpp"
 
 namespace beatsim::haptic {
 namespace {
@@ -245,10 +227,12 @@ TEST(ServoLoop, RealTimeRunAllocatesNothingAndCountsTicks) {
   });
   (void)s;
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // every buffer sized
-  g_allocations = 0;
-  t_counting = true;
-  loop.run(1.5);
-  t_counting = false;
+  beatsim::test::AllocationCounts allocs;
+  {
+    const beatsim::test::AllocationScope counting;  // every allocation path, this thread
+    loop.run(1.5);
+    allocs = counting.counts();
+  }
   stop = true;
   producer.join();
   const TimingStats st = loop.stats();
@@ -256,7 +240,7 @@ TEST(ServoLoop, RealTimeRunAllocatesNothingAndCountsTicks) {
               static_cast<unsigned long long>(st.ticks_total), static_cast<unsigned long long>(st.ticks_late),
               static_cast<unsigned long long>(st.ticks_missed), st.compute_us_p50, st.compute_us_p999,
               st.scheduling.c_str());
-  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_EQ(allocs.allocations(), 0u) << beatsim::test::describe(allocs);
   EXPECT_EQ(st.ticks_total + st.deadlines_skipped, 1500u);
   EXPECT_GT(st.ticks_total, 1000u);
   EXPECT_GT(st.model_refreshes, 10u);
@@ -328,13 +312,15 @@ TEST(InputDevice, PoseWrittenFromAnotherThreadIsSeenByTheLoopWithoutAllocating) 
     }
   });
   dev.open();
-  g_allocations = 0;
-  t_counting = true;
-  loop.run(0.8);
-  t_counting = false;
+  beatsim::test::AllocationCounts allocs;
+  {
+    const beatsim::test::AllocationScope counting;  // every allocation path, this thread
+    loop.run(0.8);
+    allocs = counting.counts();
+  }
   stop = true;
   writer.join();
-  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_EQ(allocs.allocations(), 0u) << beatsim::test::describe(allocs);
   EXPECT_GT(writes.load(), 40);
   std::set<long> markers;
   bool pressed = false, contact = false;
@@ -406,14 +392,16 @@ TEST(ServoLoop, SwitchesModesMidRunWithoutAllocatingOrKicking) {
     }
   });
   dev.open();
-  g_allocations = 0;
-  t_counting = true;
-  loop.run(1.5);
-  t_counting = false;
+  beatsim::test::AllocationCounts allocs;
+  {
+    const beatsim::test::AllocationScope counting;  // every allocation path, this thread
+    loop.run(1.5);
+    allocs = counting.counts();
+  }
   stop = true;
   producer.join();
   switcher.join();
-  EXPECT_EQ(g_allocations.load(), 0u);
+  EXPECT_EQ(allocs.allocations(), 0u) << beatsim::test::describe(allocs);
   std::vector<HapticSample> log;
   loop.log().drain([&](const HapticSample& x) { log.push_back(x); });
   ASSERT_GT(log.size(), 1000u);
