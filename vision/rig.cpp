@@ -56,6 +56,15 @@ void check_camera(const Camera& cam, const std::string& origin, const std::strin
 cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const std::string& key, int rows,
                     int cols) {
   if (!node.isMap() && !node.isSeq()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
+  // OpenCV allocates rows x cols before it reads the data: a corrupt size must not reach it.
+  if (node.isMap()) {
+    const cv::FileNode r = node["rows"], c = node["cols"], data = node["data"];
+    if (!r.isInt() || !c.isInt() || static_cast<int>(r) < 1 || static_cast<int>(c) < 1 ||
+        static_cast<int>(r) > 16 || static_cast<int>(c) > 16)
+      fail(origin, key, "rows and cols must be small positive integers");
+    if (!data.isSeq() || data.size() != static_cast<std::size_t>(static_cast<int>(r) * static_cast<int>(c)))
+      fail(origin, key, "data must list rows x cols numbers");
+  }
   cv::Mat m;
   try {
     node >> m;
