@@ -58,3 +58,9 @@ endforeach()
 # The fast tests alone, for the sanitizer build (CMakePresets.json "asan").
 get_property(unit_tests GLOBAL PROPERTY BEATSIM_UNIT_TESTS)
 add_custom_target(beatsim_unit_tests DEPENDS ${unit_tests})
+
+# The runtime and session tests, for the ThreadSanitizer build (CMakePresets.json "tsan" lists
+# them in BEATSIM_TSAN_TESTS; .ci/tsan runs them).
+if(BEATSIM_TSAN_TESTS)
+  add_custom_target(beatsim_tsan_tests DEPENDS ${BEATSIM_TSAN_TESTS})
+endif()
