@@ -112,7 +112,9 @@ StereoRig read_rig(const std::filesystem::path& file) {
   try {
     if (!fs.open(origin, cv::FileStorage::READ))
       throw RigError(origin + ": cannot open as an OpenCV YAML file");
-  } catch (const cv::Exception& e) {
+  } catch (const RigError&) {
+    throw;
+  } catch (const std::exception& e) {  // cv::Exception, and std::length_error from a corrupt string
     throw RigError(origin + ": not a valid OpenCV YAML file: " + e.what());
   }
   const cv::FileNode root = fs.root();
