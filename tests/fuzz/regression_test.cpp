@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
-#include <iterator>
+#include <sstream>
 
 #include "tests/fuzz/fuzz_targets.hpp"
 #include "tests/support/test_support.hpp"
@@ -15,7 +15,9 @@ namespace {
 
 std::string bytes_of(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 class FuzzRegression : public ::testing::TestWithParam<Target> {};
@@ -40,7 +42,7 @@ TEST_P(FuzzRegression, EveryKeptInputIsHandled) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzRegression, ::testing::ValuesIn(targets()),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& p) { return std::string(p.param.name); });
 
 // Garbage every parser must refuse passes through each entry without a finding.
 TEST(FuzzHarness, GarbageIsRejectedCleanly) {
