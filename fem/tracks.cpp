@@ -47,9 +47,13 @@ TrackTable read_tracks(const std::filesystem::path& file) {
           fail(ln, "field " + std::to_string(k + 1) + " '" + field[k] + "' is not a number");
       }
     }
+    // Range before the cast: converting a double outside int's range is undefined behaviour.
+    const auto index = [](double x) {
+      return x >= 0 && x <= std::numeric_limits<int>::max() && x == std::floor(x);
+    };
+    if (!index(v[0])) fail(ln, "frame must be a non-negative integer");
+    if (!index(v[1])) fail(ln, "node must be a non-negative integer");
     const int frame = static_cast<int>(v[0]), node = static_cast<int>(v[1]);
-    if (v[0] != frame || frame < 0) fail(ln, "frame must be a non-negative integer");
-    if (v[1] != node || node < 0) fail(ln, "node must be a non-negative integer");
     if (frame == t.frame_count()) {  // a new frame
       const auto n = static_cast<Eigen::Index>(t.nodes.size());
       t.positions.push_back(
