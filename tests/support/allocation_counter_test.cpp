@@ -19,12 +19,8 @@ namespace {
 // Keeps the compiler from removing an allocation whose result is unused.
 void escape(void* p) { asm volatile("" : : "g"(p) : "memory"); }
 
-void skip_unless_full() {
-  if (!allocation_counting_full()) GTEST_SKIP() << allocation_counting_limit();
-}
-
 TEST(AllocationCounter, SeesMallocFamily) {
-  skip_unless_full();
+  if (!allocation_counting_full()) GTEST_SKIP() << allocation_counting_limit();
   AllocationCounts c;
   {
     const AllocationScope s;
@@ -50,7 +46,7 @@ TEST(AllocationCounter, SeesMallocFamily) {
 }
 
 TEST(AllocationCounter, SeesEigenAndOpenCvAllocators) {
-  skip_unless_full();
+  if (!allocation_counting_full()) GTEST_SKIP() << allocation_counting_limit();
   AllocationCounts eigen, opencv;
   {
     const AllocationScope s;
