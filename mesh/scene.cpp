@@ -14,6 +14,10 @@
 namespace beatsim::mesh {
 namespace {
 
+// Every dot is tracked and checked against every other one: a bound keeps a mistyped pitch
+// (0.001 mm: 6e9 grid points) from hanging the loader.
+constexpr std::size_t kMaxDots = 4096;
+
 // Reads keys from a parsed scene, remembering which it read so that unknown keys can be
 // reported, and turning every problem into a SceneError that names file and key.
 class Reader {
@@ -177,6 +181,8 @@ void read_membrane(Reader& r, Scene& s) {
     YAML::Node pts = r.require("geometry.dots.points");
     if (!pts.IsSequence() || pts.size() == 0)
       r.fail("geometry.dots.points", "expected a non-empty list of [x, y] pairs in mm");
+    if (pts.size() > kMaxDots)
+      r.fail("geometry.dots.points", "more than " + std::to_string(kMaxDots) + " dots");
     for (size_t i = 0; i < pts.size(); ++i) {
       const std::string key = "geometry.dots.points[" + std::to_string(i) + "]";
       double x = 0, y = 0;
@@ -188,6 +194,12 @@ void read_membrane(Reader& r, Scene& s) {
   } else {
     g.dot_pitch_x = r.positive("geometry.dots.pitch_x");
     g.dot_pitch_y = r.positive("geometry.dots.pitch_y");
+    const double cells =
+        (2 * std::ceil(g.radius / g.dot_pitch_x) + 1) * (2 * std::ceil(g.radius / g.dot_pitch_y) + 1);
+    if (!(cells <= static_cast<double>(kMaxDots)))
+      r.fail("geometry.dots", "pitch_x " + std::to_string(g.dot_pitch_x) + " and pitch_y " +
+                                  std::to_string(g.dot_pitch_y) + " mm give more than " +
+                                  std::to_string(kMaxDots) + " grid points in the disc");
     g.dots = dot_grid(g.radius, g.dot_pitch_x, g.dot_pitch_y);
   }
   for (size_t i = 0; i < g.dots.size(); ++i) {
