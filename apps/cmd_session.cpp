@@ -4,10 +4,10 @@
 #include <memory>
 
 #include "apps/command.hpp"
-#include "apps/session_stage.hpp"
-#include "apps/volume_output.hpp"
+#include "apps/session/session.hpp"
+#include "apps/session/stages.hpp"
+#include "apps/session/volume_output.hpp"
 #include "haptic/scripted_device.hpp"
-#include "haptic/session.hpp"
 #include "haptic/simulated_phantom.hpp"
 #include "mesh/scene.hpp"
 
@@ -61,7 +61,7 @@ void run(const SessionArgs& args) {
             ? scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
                                               9.0 / (0.25 * scene.heart.width * scene.heart.width)))
             : 0.0;
-    device = std::make_unique<haptic::SimulatedPhantom>(haptic::press_cycle(4, 3, z0), period);
+    device = std::make_unique<haptic::SimulatedPhantom>(session::press_cycle(4, 3, z0), period);
   } else if (args.device.rfind("scripted:", 0) == 0) {
     const std::string file = args.device.substr(9);
     device = std::make_unique<haptic::ScriptedDevice>(
@@ -70,7 +70,7 @@ void run(const SessionArgs& args) {
   } else {
     throw std::invalid_argument("--device '" + args.device + "': expected phantom-sim or scripted:FILE");
   }
-  SessionStageOptions so;
+  session::SessionStageOptions so;
   so.vision = args.vision;
   so.model = args.model;
   so.contact_nodes = args.contact_nodes;
@@ -81,17 +81,17 @@ void run(const SessionArgs& args) {
   so.twin_frames = args.twin_frames;
   so.beat_amplitude = args.beat_amplitude;
   so.supersample = args.supersample;
-  SessionStages stages = make_session_stages(scene, so, &std::cerr);
-  std::unique_ptr<haptic::ModelStage>& stage = stages.model;
-  std::unique_ptr<haptic::FrameSource>& frames = stages.frames;
-  haptic::ModelStage& model = *stage;
+  session::SessionStages stages = session::make_session_stages(scene, so, &std::cerr);
+  std::unique_ptr<session::ModelStage>& stage = stages.model;
+  std::unique_ptr<session::FrameSource>& frames = stages.frames;
+  session::ModelStage& model = *stage;
 #ifdef BEATSIM_WITH_VTK
   std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
-  if (!args.vtk.empty()) volume = attach_volume_recorder(model, args.vtk, args.vtk_rate);
+  if (!args.vtk.empty()) volume = session::attach_volume_recorder(model, args.vtk, args.vtk_rate);
 #else
   if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
 #endif
-  haptic::SessionConfig cfg = session_config(scene, args.duration, !args.no_realtime, args.spin_us);
+  session::SessionConfig cfg = session::session_config(scene, args.duration, !args.no_realtime, args.spin_us);
   cfg.pin_cpus = !args.no_pin;
   cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
@@ -110,11 +110,11 @@ void run(const SessionArgs& args) {
   std::cerr << "session: " << device->name() << ", model: " << model.name() << "; vision: "
             << (frames ? frames->name() : "scripted motion (no tracking): the clamp moves by a scripted beat")
             << ", " << cfg.camera_rate << " Hz; collision " << args.collision << ", force "
-            << (cfg.pipeline.force_source == haptic::ForceSource::roark ? roark_plate_of(scene).label
+            << (cfg.pipeline.force_source == haptic::ForceSource::roark ? session::roark_plate_of(scene).label
                                                                         : std::string("fem (local model)"))
             << "\n";
-  const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr, frames.get());
-  if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
+  const session::SessionSummary s = session::run_session(*device, model, cfg, &std::cerr, frames.get());
+  if (!args.summary.empty()) session::write_summary_json(s, args.summary);
 #ifdef BEATSIM_WITH_VTK
   if (volume) {
     volume->close();
@@ -173,7 +173,7 @@ const Command command(60, [](CLI::App& root) {
       "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
       "--summary summary.json --vtk out/volume\n"
 #ifdef BEATSIM_WITH_VTK
-          + std::string(volume_output_help())
+          + std::string(session::volume_output_help())
 #endif
   );
   add_scene_options(*cmd, args->scene);

@@ -1,7 +1,7 @@
 // beatsim view: a live training session on the FEM model, drawn by the VTK viewer. The session
-// (haptic::SessionRunner: vision, FEM and 1 kHz servo threads) runs in the background; the viewer
+// (session::SessionRunner: vision, FEM and 1 kHz servo threads) runs in the background; the viewer
 // polls its snapshot at <= --fps and updates the surface in place. apps/ only wires: the stages
-// come from apps/session_stage.hpp (as for beatsim session), the devices are haptic's, the scene
+// come from apps/session/stages.hpp (as for beatsim session), the devices are haptic's, the scene
 // render's.
 #ifdef BEATSIM_WITH_VTK
 #include <time.h>
@@ -17,14 +17,14 @@
 #include <thread>
 
 #include "apps/command.hpp"
-#include "apps/fem_stage.hpp"
-#include "apps/session_stage.hpp"
-#include "apps/view_frame.hpp"
-#include "apps/volume_output.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/runner.hpp"
+#include "apps/session/stages.hpp"
+#include "apps/session/view_frame.hpp"
+#include "apps/session/volume_output.hpp"
 #include "fem/roark.hpp"
 #include "haptic/input_device.hpp"
 #include "haptic/scripted_device.hpp"
-#include "haptic/session_runner.hpp"
 #include "haptic/simulated_phantom.hpp"
 #include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
@@ -113,24 +113,24 @@ void run(const ViewArgs& a) {
     throw std::invalid_argument("--vision '" + a.vision + "': expected twin or scripted");
 
   // The model stage and its vision, wired once for `beatsim session` and this viewer
-  // (apps/session_stage.hpp): the twin's stereo frames tracked at the camera rate drive the FEM
+  // (apps/session/stages.hpp): the twin's stereo frames tracked at the camera rate drive the FEM
   // (membrane: dot tracker, clamp held; heart patch: SSD tracker, base held), or with --vision
   // scripted the membrane's clamp moved by the scripted beat.
-  SessionStageOptions so;
+  session::SessionStageOptions so;
   so.vision = a.vision;
   so.contact_nodes = a.contact_nodes;
-  SessionStages stages = make_session_stages(scene, so, &std::cerr);
+  session::SessionStages stages = session::make_session_stages(scene, so, &std::cerr);
   const mesh::TetMesh* model_mesh = nullptr;
-  if (const auto* v = dynamic_cast<const FemVisionStage*>(stages.model.get()))
+  if (const auto* v = dynamic_cast<const session::FemVisionStage*>(stages.model.get()))
     model_mesh = &v->solver().model().mesh();
-  else if (const auto* f = dynamic_cast<const FemMembraneStage*>(stages.model.get()))
+  else if (const auto* f = dynamic_cast<const session::FemMembraneStage*>(stages.model.get()))
     model_mesh = &f->model().mesh();
   if (model_mesh == nullptr) throw std::logic_error("view: the session's model stage has no FEM mesh");
   const mesh::TetMesh& mesh = *model_mesh;
-  haptic::ModelStage* stage = stages.model.get();
+  session::ModelStage* stage = stages.model.get();
   std::unique_ptr<render::VolumeRecorder> volume;  // declared after the stage: closed before it goes
-  if (!a.vtk.empty()) volume = attach_volume_recorder(*stage, a.vtk, a.vtk_rate);
-  const haptic::FrameSource* frames = stages.frames.get();
+  if (!a.vtk.empty()) volume = session::attach_volume_recorder(*stage, a.vtk, a.vtk_rate);
+  const session::FrameSource* frames = stages.frames.get();
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
   const double beat_radius =
       membrane ? scene.membrane.radius : std::min(scene.heart.length, scene.heart.width) / 2;
@@ -154,7 +154,7 @@ void run(const ViewArgs& a) {
     input = d.get();
     device = std::move(d);
   } else if (device_name == "phantom-sim") {
-    const haptic::Trajectory press = haptic::press_cycle(4, 3);
+    const haptic::Trajectory press = session::press_cycle(4, 3);
     device = std::make_unique<haptic::SimulatedPhantom>(
         [press, top_z](double t) { return Eigen::Vector3d(press(t) + Eigen::Vector3d(0, 0, top_z)); },
         period);
@@ -168,7 +168,8 @@ void run(const ViewArgs& a) {
   }
 
   // Off screen for --duration; on screen (duration 0) until q.
-  haptic::SessionConfig cfg = session_config(scene, a.offscreen ? a.duration : 0, !a.no_realtime, a.spin_us);
+  session::SessionConfig cfg =
+      session::session_config(scene, a.offscreen ? a.duration : 0, !a.no_realtime, a.spin_us);
   const std::map<std::string, std::string> meta{{"scene", scene.name},
                                                 {"safe_force_N", std::to_string(a.safe_limit)},
                                                 {"device", device_name},
@@ -179,13 +180,13 @@ void run(const ViewArgs& a) {
     fs::create_directories(a.record);
     cfg.log = fs::path(a.record) / "session.csv";
   }
-  haptic::SessionRunner runner(*device, *stage, cfg, stages.frames.get(), &std::cerr);
+  session::SessionRunner runner(*device, *stage, cfg, stages.frames.get(), &std::cerr);
   if (input) input->set_pose(Eigen::Vector3d(0, 0, top_z + 10));
   runner.start();
-  haptic::SessionSnapshot snap;
+  session::SessionSnapshot snap;
   while (!runner.snapshot(snap) || snap.surface.empty())
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  ViewFrame frame(mesh, snap, scene);
+  session::ViewFrame frame(mesh, snap, scene);
   std::cerr << "view: " << device->name() << " on " << stage->name()
             << "; vision: " << (frames ? frames->name() : std::string("none (scripted beat)")) << "; surface "
             << frame.rest.vertices.rows() << " vertices, " << frame.rest.triangles.rows() << " triangles\n";
@@ -211,7 +212,7 @@ void run(const ViewArgs& a) {
     viewer.set_dots(frame.dots, frame.valid);
     viewer.set_tool(tool);
     std::string status = "t " + std::to_string(snap.time).substr(0, 5) + " s | " +
-                         loop_mode_text(snap, scene) + (snap.watchdog ? " | WATCHDOG" : "") + extra;
+                         session::loop_mode_text(snap, scene) + (snap.watchdog ? " | WATCHDOG" : "") + extra;
     viewer.set_hud({snap.vision_fps, snap.fem_hz, snap.haptic_hz, status});
     return tool;
   };
@@ -316,7 +317,7 @@ void run(const ViewArgs& a) {
     if (rec) rec->close();
     runner.stop();
   }
-  const haptic::SessionSummary s = runner.wait();
+  const session::SessionSummary s = runner.wait();
   if (volume) {
     volume->close();
     std::cout << "volume " << volume->pvd_file().string() << ": " << volume->written() << " steps ("
@@ -358,7 +359,8 @@ const Command command(60, [](CLI::App& root) {
       "A live training session on the FEM model, drawn by VTK. The session runs in the background\n"
       "(as `beatsim session`): the digital twin's beating tissue seen by the stereo rig and tracked at\n"
       "the camera rate (membrane: dots, clamp held; heart patch: SSD, base held) drives the FEM\n"
-      "(apps/fem_stage.hpp), whose local model the 1 kHz haptic loop renders; --vision scripted skips\n"
+      "(apps/session/fem_stage.hpp), whose local model the 1 kHz haptic loop renders; --vision scripted "
+      "skips\n"
       "the twin and moves the membrane's clamp by a scripted beat (membrane only). The FEM surface\n"
       "is redrawn in place at <= --fps, coloured by displacement magnitude (mm) with a scalar bar; tracked "
       "dots\n"
@@ -374,7 +376,7 @@ const Command command(60, [](CLI::App& root) {
       "--screenshot, PNG --frames, --record (the loop's 1 kHz log, surface and dot series), --summary\n"
       "(frame ms p50/p99 and session figures, JSON). The twin renders its frames first (~10 s).\n"
       "Example: xvfb-run -a beatsim view --scene heart_patch --offscreen --screenshot view.png\n" +
-          std::string(volume_output_help()));
+          std::string(session::volume_output_help()));
   add_scene_options(*cmd, args->scene);
   cmd->add_option("--device", args->device,
                   "interactive (default on screen), phantom-sim (default off screen) or scripted:FILE");

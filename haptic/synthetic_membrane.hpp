@@ -13,12 +13,13 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "fem/local_model.hpp"
 #include "haptic/contact_model.hpp"
-#include "haptic/model_stage.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/surface.hpp"
 
@@ -38,7 +39,7 @@ struct SyntheticMembraneConfig {
   int contact_nodes = 7;          // |c| of the local model, <= fem::LocalModel::kMaxNodes
 };
 
-class SyntheticMembrane final : public ModelStage {
+class SyntheticMembrane {
  public:
   SyntheticMembrane(SyntheticMembraneConfig config, RimMotion rim);
 
@@ -63,8 +64,8 @@ class SyntheticMembrane final : public ModelStage {
 
   // One refresh of a session: loads from the haptic feedback, full solve, local model at the
   // contact (or under the stylus), deformed surface. Returns the filled model (not yet prepared).
-  void refresh(double t, const ContactFeedback& feedback, std::uint64_t sequence, ContactModel& out) override;
-  std::string name() const override {
+  void refresh(double t, const ContactFeedback& feedback, std::uint64_t sequence, ContactModel& out);
+  std::string name() const {
     return "synthetic membrane (stand-in for fem: cotangent membrane, Roark-scaled)";
   }
 

@@ -77,7 +77,7 @@ class SessionRecorder {
 
 // Reads session.csv and meta.txt of a session directory, or a CSV file given directly. Columns
 // are found by name (t_s or time_s, stylus_*, proxy_*, force_*, contact), so the haptic session's
-// per-tick log (haptic/session.cpp, with depth_mm, requested_*, timing columns) reads as well.
+// per-tick log (apps/session/runner.cpp, with depth_mm, requested_*, timing columns) reads as well.
 SessionLog read_session_log(const std::filesystem::path& dir_or_csv);
 
 struct SessionMetrics {

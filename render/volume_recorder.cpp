@@ -72,7 +72,7 @@ bool VolumeRecorder::offer(double t, const Eigen::VectorXd& u) {
 }
 
 namespace {
-// The writer keeps off the servo loop's CPU: haptic::SessionRunner pins the servo thread to the
+// The writer keeps off the servo loop's CPU: session::SessionRunner pins the servo thread to the
 // last allowed CPU and the other stages to the rest, so the writer takes the rest too, at nice 10
 // (the FEM refresh it records goes first; when it falls behind, states are dropped, not waited for).
 void leave_the_servo_cpu() {

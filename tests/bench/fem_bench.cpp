@@ -179,7 +179,7 @@ BENCHMARK(BM_CondenseOntoThe47PaperNodes)
     ->MeasureProcessCPUTime()
     ->Iterations(3);
 
-// The 30 Hz session refresh on the default membrane as apps/fem_stage.hpp does it: clamp moved,
+// The 30 Hz session refresh on the default membrane as apps/session/fem_stage.hpp does it: clamp moved,
 // a contact load on three top nodes, one solve, then the local model on 6 contact nodes.
 //   Arg 0: unchanged contact set, ContactCondenser (cache hit): a solve plus O(|c|^2);
 //   Arg 1: a new contact set every refresh, ContactCondenser (miss: sparse compliance solves);

@@ -4,8 +4,8 @@
 
 #include <numbers>
 
-#include "apps/fem_stage.hpp"
-#include "apps/vision_stage.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/vision_stage.hpp"
 #include "haptic/collision.hpp"
 #include "haptic/collision_paper.hpp"
 #include "haptic/pipeline.hpp"
@@ -160,14 +160,14 @@ BENCHMARK(BM_ModelRefreshSynthetic)->Unit(benchmark::kMillisecond);
 struct DefaultMembrane {
   mesh::Scene scene = mesh::load_scene("membrane", {});
   mesh::TetMesh tets = mesh::make_mesh(scene);
-  app::FemVisionStage stage{tets, scene.material, tets.set("clamp"), tets.set("dots"), 6, "bench"};
-  std::vector<haptic::TrackedFrame> frames;
+  session::FemVisionStage stage{tets, scene.material, tets.set("clamp"), tets.set("dots"), 6, "bench"};
+  std::vector<session::TrackedFrame> frames;
   DefaultMembrane() {
     for (int k = 0; k < 8; ++k) {
-      haptic::TrackedFrame f;
+      session::TrackedFrame f;
       f.time = k / 30.0;
       f.valid = true;
-      const auto field = app::beating_bulge(scene.membrane.radius, 1.5, f.time, 30.0 / 8);
+      const auto field = session::beating_bulge(scene.membrane.radius, 1.5, f.time, 30.0 / 8);
       for (int n : tets.set("dots")) {
         const Eigen::Vector3d x = tets.nodes.row(n).transpose();
         f.points.push_back(x + field(x.x(), x.y()));
@@ -222,9 +222,9 @@ BENCHMARK(BM_VisionDrivenRefreshNewContactSet)->Unit(benchmark::kMillisecond);
 void BM_DotTrackSessionFrame(benchmark::State& state) {
   const mesh::Scene scene = mesh::load_scene("membrane", {});
   const vision::StereoRig rig = vision::read_rig(scene.rig);
-  app::DotTrackedFrames source(rig, scene.membrane.dots,
-                               app::render_beating_membrane(scene, rig, 8, 30, 1.5, 2, nullptr));
-  haptic::TrackedFrame f;
+  session::DotTrackedFrames source(rig, scene.membrane.dots,
+                                   session::render_beating_membrane(scene, rig, 8, 30, 1.5, 2, nullptr));
+  session::TrackedFrame f;
   std::uint64_t k = 0;
   for (auto _ : state) {
     source.track(k, static_cast<double>(k) / 30, f);

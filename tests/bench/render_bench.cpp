@@ -24,7 +24,7 @@
 #ifndef BEATSIM_WITH_VTK
 #define BEATSIM_WITH_VTK 1  // this benchmark exists with render only; volume_output.hpp asks for it
 #endif
-#include "apps/volume_output.hpp"
+#include "apps/session/volume_output.hpp"
 #include "haptic/latest_value.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
@@ -216,7 +216,7 @@ void BM_VolumeStep_DefaultMembrane(benchmark::State& state) {
   const Eigen::VectorXd u = dent(m);
   const auto file = std::filesystem::temp_directory_path() / "beatsim_render_bench_volume.vtu";
   const auto compression = state.range(0) ? render::Compression::lz4 : render::Compression::zlib;
-  for (auto _ : state) render::write_vtu(file, m, app::fem_volume_fields(m, material, u), compression);
+  for (auto _ : state) render::write_vtu(file, m, session::fem_volume_fields(m, material, u), compression);
   state.counters["nodes"] = m.node_count();
   state.counters["tets"] = m.tet_count();
   state.counters["file_MB"] = static_cast<double>(std::filesystem::file_size(file)) / 1e6;
@@ -228,7 +228,7 @@ void BM_VolumeFields_DefaultMembrane(benchmark::State& state) {  // the stress/s
   const mesh::TetMesh& m = default_membrane();
   const mesh::Material material = mesh::load_scene("membrane").material;
   const Eigen::VectorXd u = dent(m);
-  for (auto _ : state) benchmark::DoNotOptimize(app::fem_volume_fields(m, material, u));
+  for (auto _ : state) benchmark::DoNotOptimize(session::fem_volume_fields(m, material, u));
 }
 BENCHMARK(BM_VolumeFields_DefaultMembrane)->Unit(benchmark::kMillisecond);
 

@@ -9,13 +9,3 @@ beatsim_test(NAME render_integration_tests LABEL integration
   SOURCES charts_test.cpp compare_charts_test.cpp viewer_test.cpp cli_render_test.cpp
   DEPS beatsim::render ${VTK_LIBRARIES})
 vtk_module_autoinit(TARGETS render_integration_tests MODULES ${VTK_LIBRARIES})
-# The view command's snapshot -> viewer wiring (apps/view_frame.hpp) on a real FEM stage.
-beatsim_test(NAME render_view_frame_tests LABEL integration
-  SOURCES view_frame_test.cpp
-  DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh)
-# The FEM volume output (--vtk, apps/volume_output.hpp) on a real FEM stage and end to end.
-beatsim_test(NAME render_volume_tests LABEL integration
-  SOURCES volume_output_test.cpp
-  DEPS beatsim::render beatsim::haptic beatsim::fem beatsim::mesh ${VTK_LIBRARIES})
-target_compile_definitions(render_volume_tests PRIVATE BEATSIM_WITH_VTK=1)
-vtk_module_autoinit(TARGETS render_volume_tests MODULES ${VTK_LIBRARIES})

@@ -120,7 +120,7 @@ TEST(Session, BadLogsNameFileAndLine) {
   }
 }
 
-// The haptic session's per-tick log (haptic/session.cpp header), given as a file.
+// The haptic session's per-tick log (apps/session/runner.cpp header), given as a file.
 TEST(Session, ReadsTheHapticLoopLog) {
   const fs::path dir = test::scratch_dir("session_haptic_log");
   std::ofstream(dir / "tick.csv")

@@ -1,4 +1,4 @@
-#include "haptic/session_runner.hpp"
+#include "apps/session/runner.hpp"
 
 #include <pthread.h>
 #include <sched.h>
@@ -19,7 +19,22 @@
 #include "haptic/latest_value.hpp"
 #include "haptic/safety.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
+
+using haptic::CollisionMode;
+using haptic::ContactFeedback;
+using haptic::ContactModel;
+using haptic::Device;
+using haptic::ForceSource;
+using haptic::HapticPipeline;
+using haptic::HapticSample;
+using haptic::LatestValue;
+using haptic::ModelGate;
+using haptic::monotonic_seconds;
+using haptic::ServoConfig;
+using haptic::ServoLoop;
+using haptic::TimingStats;
+
 namespace {
 
 bool set_fifo(int priority) {
@@ -630,4 +645,4 @@ SessionSummary SessionRunner::wait() {
   return s.summary;
 }
 
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

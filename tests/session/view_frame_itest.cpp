@@ -1,4 +1,4 @@
-// The wiring of `beatsim view` (apps/view_frame.hpp) on a real FEM stage: the snapshot's surface
+// The wiring of `beatsim view` (apps/session/view_frame.hpp) on a real FEM stage: the snapshot's surface
 // reaches the viewer as positions and |u| against the mesh's rest nodes, the 31 dots follow their
 // nodes and are lost under the stylus, and the display toggles give the paper's collision test and
 // the Roark oracle (checked against eq. 4.1 written out here) instead of the loop's values.
@@ -9,16 +9,18 @@
 #include <utility>
 #include <vector>
 
-#include "apps/fem_stage.hpp"
-#include "apps/view_frame.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/view_frame.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 namespace {
+
+using namespace beatsim::haptic;  // the servo core's values the stages fill
 
 struct Fixture {
   mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
   FemMembraneStage stage{scene, [](const Eigen::Vector3d&, double) { return Eigen::Vector3d::Zero(); }, 6};
-  haptic::SessionSnapshot snap;
+  session::SessionSnapshot snap;
   Fixture() {
     // 1 N pressing on the face under the centre.
     haptic::ContactModel out;
@@ -72,7 +74,7 @@ TEST(ViewFrame, SnapshotBecomesTheViewersValues) {
   EXPECT_EQ(lost, expect_lost);
   EXPECT_GE(lost, 1);  // the centre dot
   // With vision, the dots are the tracker's points and validity.
-  haptic::SessionSnapshot tracked = f.snap;
+  session::SessionSnapshot tracked = f.snap;
   for (int k = 0; k < 31; ++k) {
     tracked.tracked.emplace_back(k, -k, 0.5 * k);
     tracked.tracked_valid.push_back(k != 7);
@@ -133,4 +135,4 @@ TEST(ViewFrame, RoarkOracleAndPaperCollision) {
 }
 
 }  // namespace
-}  // namespace beatsim::app
+}  // namespace beatsim::session

@@ -1,15 +1,15 @@
-#include "haptic/session.hpp"
+#include "apps/session/session.hpp"
 
 #include <cmath>
 #include <fstream>
 #include <numbers>
 #include <stdexcept>
 
-#include "haptic/session_runner.hpp"
+#include "apps/session/runner.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 
-Trajectory press_cycle(double x0, double y0, double z0) {
+haptic::Trajectory press_cycle(double x0, double y0, double z0) {
   return [x0, y0, z0](double t) {
     const double c = std::fmod(t, 4.0);
     double z = 8, x = x0;
@@ -25,7 +25,7 @@ Trajectory press_cycle(double x0, double y0, double z0) {
   };
 }
 
-SessionSummary run_session(Device& device, ModelStage& model, const SessionConfig& cfg,
+SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& cfg,
                            std::ostream* progress, FrameSource* frames) {
   if (!(cfg.duration > 0 && cfg.duration <= 24 * 3600))
     throw std::invalid_argument("--duration " + std::to_string(cfg.duration) + ": must lie in (0, 86400] s");
@@ -37,7 +37,7 @@ SessionSummary run_session(Device& device, ModelStage& model, const SessionConfi
 void write_summary_json(const SessionSummary& s, const std::filesystem::path& file) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error(file.string() + ": cannot open the summary for writing");
-  const TimingStats& t = s.timing;
+  const haptic::TimingStats& t = s.timing;
   auto str = [](const std::string& v) {
     std::string r = "\"";
     for (char c : v) {
@@ -101,4 +101,4 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
   if (!out.flush()) throw std::runtime_error(file.string() + ": write failed");
 }
 
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

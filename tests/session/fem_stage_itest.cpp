@@ -1,8 +1,7 @@
-// The session's fem stages (apps/fem_stage.hpp) and vision stage (apps/vision_stage.hpp): at every
-// refresh the local model's force equals a full FEM re-solve with the contact nodes prescribed, to
-// 1e-6 relative (scripted clamp motion, and tracked dots as Dirichlet conditions); the dot tracker
-// on the twin's beating membrane recovers the truth; frames the tracker flags keep the last good
-// model in a real session.
+// The session's fem stages (apps/session/fem_stage.hpp) and vision stage (apps/session/vision_stage.hpp): at
+// every refresh the local model's force equals a full FEM re-solve with the contact nodes prescribed, to 1e-6
+// relative (scripted clamp motion, and tracked dots as Dirichlet conditions); the dot tracker on the twin's
+// beating membrane recovers the truth; frames the tracker flags keep the last good model in a real session.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -13,24 +12,26 @@
 #include <sstream>
 #include <thread>
 
-#include "apps/fem_stage.hpp"
-#include "apps/vision_stage.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/runner.hpp"
+#include "apps/session/vision_stage.hpp"
 #include "fem/constraints.hpp"
 #include "fem/model.hpp"
 #include "haptic/contact_model.hpp"
 #include "haptic/input_device.hpp"
-#include "haptic/session_runner.hpp"
 #include "mesh/make_mesh.hpp"
 #include "vision/rig.hpp"
 #include "vision/twin_heart.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 namespace {
+
+using namespace beatsim::haptic;  // the servo core's values the stages fill
 
 TEST(FemStage, LocalModelEqualsAFullResolveAtEveryRefresh) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
   const RimMotion rim = beating_rim(scene.membrane.radius);
-  app::FemMembraneStage stage(scene, rim, 6);
+  FemMembraneStage stage(scene, rim, 6);
   const fem::FemModel& model = stage.model();
   const mesh::TetMesh& m = model.mesh();
   ContactFeedback fb;
@@ -79,14 +80,14 @@ TEST(FemStage, LocalModelEqualsAFullResolveAtEveryRefresh) {
 // fem::roark_* directly: the load that deflects that point by y, divided by y, is its stiffness).
 TEST(FemStage, FillsThePapersNodesAndTheRoarkCompliance) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
-  app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
+  FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
   ContactFeedback fb;
   fb.stylus = {9, -5, 1};
   ContactModel out;
   stage.refresh(0.1, fb, 1, out);
   ASSERT_TRUE(prepare_contact_model(out));
   EXPECT_FALSE(out.roark_valid);  // no plate given
-  stage.set_roark(app::roark_plate_of(scene));
+  stage.set_roark(roark_plate_of(scene));
   stage.refresh(0.2, fb, 2, out);
   ASSERT_TRUE(prepare_contact_model(out));
   ASSERT_EQ(out.paper_vertex.size(), 47u);
@@ -110,7 +111,7 @@ TEST(FemStage, FillsThePapersNodesAndTheRoarkCompliance) {
 
 TEST(FemStage, CachedStiffnessIsTheStiffnessOfAFreshLocalModel) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
-  app::FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
+  FemMembraneStage stage(scene, beating_rim(scene.membrane.radius), 6);
   ContactFeedback fb;
   fb.stylus = {6, 4, 1};
   ContactModel out;
@@ -130,7 +131,7 @@ TEST(FemVisionStage, LocalModelEqualsAFullResolveWithTheTrackedNodesPrescribed) 
   const mesh::TetMesh m = mesh::make_mesh(scene);
   const std::vector<int>& dots = m.set("dots");
   const std::vector<int>& clamp = m.set("clamp");
-  app::FemVisionStage stage(m, scene.material, clamp, dots, 6, "test");
+  FemVisionStage stage(m, scene.material, clamp, dots, 6, "test");
   // Tracked frames: the dots moved by the bulge (an analytic field, not the FEM), with noise.
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0, 0.02);
@@ -139,7 +140,7 @@ TEST(FemVisionStage, LocalModelEqualsAFullResolveWithTheTrackedNodesPrescribed) 
     f.time = t;
     f.sequence = k;
     f.valid = true;
-    const auto field = app::beating_bulge(scene.membrane.radius, 1.5, t, 1.2);
+    const auto field = beating_bulge(scene.membrane.radius, 1.5, t, 1.2);
     for (int node : dots) {
       const Eigen::Vector3d x = m.nodes.row(node).transpose();
       f.points.push_back(x + field(x.x(), x.y()) +
@@ -202,9 +203,9 @@ TEST(VisionStage, DotTrackerOnTheTwinsBeatingMembraneRecoversTheTruth) {
   const mesh::Scene scene = mesh::load_scene("membrane", {});
   const vision::StereoRig rig = scene_rig(scene);
   const int n = 6;
-  app::StereoLoop loop = app::render_beating_membrane(scene, rig, n, 30, 1.5, 1, nullptr);
+  StereoLoop loop = render_beating_membrane(scene, rig, n, 30, 1.5, 1, nullptr);
   ASSERT_EQ(loop.frames.size(), static_cast<std::size_t>(n));
-  app::DotTrackedFrames source(rig, scene.membrane.dots, loop);
+  DotTrackedFrames source(rig, scene.membrane.dots, loop);
   std::vector<double> err;
   int valid = 0, total = 0;
   for (int k = 0; k < 2 * n; ++k) {  // twice round the loop: the wrap-around is tracked too
@@ -213,7 +214,7 @@ TEST(VisionStage, DotTrackerOnTheTwinsBeatingMembraneRecoversTheTruth) {
     vision::TwinMembrane tm;
     tm.radius = scene.membrane.radius;
     tm.dots = scene.membrane.dots;
-    tm.displacement = app::beating_bulge(scene.membrane.radius, 1.5, (k % n) / 30.0, 30.0 / n);
+    tm.displacement = beating_bulge(scene.membrane.radius, 1.5, (k % n) / 30.0, 30.0 / n);
     const std::vector<Eigen::Vector3d> truth = vision::MembraneSurface(tm).dot_positions();
     ASSERT_EQ(f.points.size(), truth.size());
     EXPECT_TRUE(f.valid);
@@ -235,15 +236,15 @@ TEST(VisionStage, DotTrackerOnTheTwinsBeatingMembraneRecoversTheTruth) {
 TEST(VisionStage, FramesTheTrackerFlagsKeepTheLastGoodModelInARealSession) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
   const vision::StereoRig rig = scene_rig(scene);
-  app::StereoLoop loop = app::render_beating_membrane(scene, rig, 10, 30, 1.5, 1, nullptr);
+  StereoLoop loop = render_beating_membrane(scene, rig, 10, 30, 1.5, 1, nullptr);
   // Frames 4..6 of every beat are black (the camera covered): no dot is seen there.
   for (int k = 4; k <= 6; ++k) {
     loop.frames[static_cast<std::size_t>(k)].left.setTo(0);
     loop.frames[static_cast<std::size_t>(k)].right.setTo(0);
   }
-  app::DotTrackedFrames source(rig, scene.membrane.dots, loop);
+  DotTrackedFrames source(rig, scene.membrane.dots, loop);
   const mesh::TetMesh m = mesh::make_mesh(scene);
-  app::FemVisionStage stage(m, scene.material, m.set("clamp"), m.set("dots"), 6, "test");
+  FemVisionStage stage(m, scene.material, m.set("clamp"), m.set("dots"), 6, "test");
   InputDevice dev(1e-3);
   dev.set_pose({3, 2, -1.5});
   SessionConfig cfg;
@@ -280,9 +281,9 @@ TEST(VisionStage, FramesTheTrackerFlagsKeepTheLastGoodModelInARealSession) {
 // switch, the summary counts them, and no logged force steps beyond the safety rate limit.
 TEST(FemStage, SessionSwitchesModesThroughTheRunner) {
   const mesh::Scene scene = mesh::load_scene("membrane", {"mesh.edge_length=8"});
-  app::FemMembraneStage stage(
+  FemMembraneStage stage(
       scene, [](const Eigen::Vector3d&, double) { return Eigen::Vector3d::Zero(); }, 6);
-  stage.set_roark(app::roark_plate_of(scene));
+  stage.set_roark(roark_plate_of(scene));
   InputDevice dev(1e-3);
   dev.set_pose({11, 5, -1.0});  // inside the dot lattice, pressed 1 mm
   SessionConfig cfg;
@@ -349,9 +350,9 @@ TEST(VisionStage, SsdTrackerOnTheTwinsBeatingHeartRecoversTheTruth) {
   ASSERT_GE(uv.size(), 10u);
   const int n = 25;  // one beat at 1.2 Hz and 30 fps, as the session plays it
   std::vector<Eigen::Vector2d> seeds;
-  app::StereoLoop loop = app::render_beating_heart(scene, rig, n, 30, 1, uv, seeds, nullptr);
+  StereoLoop loop = render_beating_heart(scene, rig, n, 30, 1, uv, seeds, nullptr);
   ASSERT_EQ(seeds.size(), uv.size());
-  app::SsdTrackedFrames source(rig, seeds, loop);
+  SsdTrackedFrames source(rig, seeds, loop);
   const vision::HeartPatchShape shape{scene.heart.length, scene.heart.width, scene.heart.dome_height};
   const auto texture = std::make_shared<const vision::HeartTexture>(shape, 7);
   vision::BeatingMotion beat;
@@ -390,4 +391,4 @@ TEST(VisionStage, SsdTrackerOnTheTwinsBeatingHeartRecoversTheTruth) {
 }
 
 }  // namespace
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

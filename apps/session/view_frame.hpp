@@ -1,5 +1,5 @@
-// apps/view_frame.hpp
-// The wiring between a session snapshot (haptic::SessionSnapshot) and the viewer's plain values
+// apps/session/view_frame.hpp
+// The wiring between a session snapshot (SessionSnapshot) and the viewer's plain values
 // (render::Surface, positions, |u|, dots: the tracker's points when vision drives the session, else
 // the dot nodes of the FEM surface, and the tool) for `beatsim view`. The tool is what the servo
 // loop did at the snapshot's tick: its collision mode and force source (the `c` and `f` keys switch
@@ -13,23 +13,23 @@
 #include <string>
 #include <vector>
 
-#include "apps/fem_stage.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/runner.hpp"
 #include "fem/roark.hpp"
 #include "haptic/collision_paper.hpp"
-#include "haptic/session_runner.hpp"
 #include "mesh/scene.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "render/boundary_surface.hpp"
 #include "render/viewer.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 
 // The plate the Roark oracle (paper eq. 4.1) sees: the membrane, or for the heart patch a clamped
 // disc of its half-width and thickness.
 inline fem::Plate plate_of(const mesh::Scene& s) { return roark_plate_of(s).plate; }
 
 // What the user feels at the snapshot's tick: the loop's collision test and force law.
-inline std::string loop_mode_text(const haptic::SessionSnapshot& s, const mesh::Scene& scene) {
+inline std::string loop_mode_text(const SessionSnapshot& s, const mesh::Scene& scene) {
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
   std::string text = s.collision == haptic::CollisionMode::paper
                          ? (membrane ? "paper collision (3 nearest of 47 nodes)"
@@ -53,7 +53,7 @@ struct ViewFrame {
   fem::Plate plate;
   bool membrane = true;
 
-  ViewFrame(const mesh::TetMesh& m, const haptic::SessionSnapshot& s, const mesh::Scene& scene)
+  ViewFrame(const mesh::TetMesh& m, const SessionSnapshot& s, const mesh::Scene& scene)
       : plate(plate_of(scene)), membrane(scene.kind == mesh::SceneKind::membrane) {
     const auto n = static_cast<Eigen::Index>(s.surface.size());
     rest.vertices.resize(n, 3);
@@ -91,7 +91,7 @@ struct ViewFrame {
   // Copies the snapshot in; returns the tool to draw. paper: the contact and proxy of the paper's
   // 3-node test on the 47 nodes instead of the servo loop's god object; roark: the force of the
   // oracle eq. 4.1 from the proxy depth instead of the FEM's.
-  render::ToolState update(const haptic::SessionSnapshot& s, bool paper, bool roark) {
+  render::ToolState update(const SessionSnapshot& s, bool paper, bool roark) {
     for (Eigen::Index v = 0; v < positions.rows(); ++v) {
       const Eigen::Vector3d& p = s.surface[static_cast<std::size_t>(v)];
       positions.row(v) = p.transpose();
@@ -139,4 +139,4 @@ struct ViewFrame {
   }
 };
 
-}  // namespace beatsim::app
+}  // namespace beatsim::session

@@ -1,8 +1,8 @@
-// haptic/frame_source.hpp
+// apps/session/frame_source.hpp
 // What the vision thread of a session hands the model thread, once per camera frame: the tracked
-// points (world, mm) with their validity, stamped with the session time of the frame. haptic knows
-// no vision: apps/ wires a real tracker (dot tracker + triangulation, SSD tracker, recorded
-// frames) behind FrameSource; haptic only brings the stamped stand-in used with scripted motion.
+// points (world, mm) with their validity, stamped with the session time of the frame. A real
+// tracker (dot tracker + triangulation, SSD tracker, recorded frames: apps/session/vision_stage.hpp)
+// sits behind FrameSource; StampedFrames is the stand-in used with scripted motion.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,8 +11,9 @@
 #include <string>
 #include <vector>
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 
+// The vision-to-FEM hand-off.
 struct TrackedFrame {
   double time = 0;             // s, session clock of the frame
   std::uint64_t sequence = 0;  // camera frame counter, from 1
@@ -34,14 +35,8 @@ class FrameSource {
 // boundary by a function of the frame's time stamp).
 class StampedFrames final : public FrameSource {
  public:
-  void track(std::uint64_t k, double t, TrackedFrame& frame) override {
-    frame.time = t;
-    frame.sequence = k;
-    frame.valid = true;
-    frame.points.clear();
-    frame.point_valid.clear();
-  }
-  std::string name() const override { return "scripted motion: frames stamped at the camera rate"; }
+  void track(std::uint64_t k, double t, TrackedFrame& frame) override;
+  std::string name() const override;
 };
 
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

@@ -1,12 +1,13 @@
-// haptic/session.hpp
+// apps/session/session.hpp
 // The multirate runtime of `beatsim session`, headless: a vision thread at camera rate stamps
 // tracked frames, a model thread at the FEM rate turns the newest frame and the newest haptic
 // contact into a contact model, the servo loop renders it at 1 kHz, and a logger thread drains the
 // per-tick ring to CSV. Values pass only through LatestValue slots and the SPSC ring.
 //
-// The vision stage is a FrameSource (haptic/frame_source.hpp): a real tracker wired in apps/, or
-// the stamped stand-in when the model stage moves its boundary by a scripted motion. The threads
-// themselves live in SessionRunner (haptic/session_runner.hpp); run_session is start + wait.
+// The vision stage is a FrameSource (apps/session/frame_source.hpp): a real tracker
+// (apps/session/vision_stage.hpp), or the stamped stand-in when the model stage moves its boundary by a
+// scripted motion. The threads themselves live in SessionRunner (apps/session/runner.hpp); run_session is
+// start + wait.
 #pragma once
 
 #include <cstdint>
@@ -14,22 +15,22 @@
 #include <iosfwd>
 #include <string>
 
+#include "apps/session/frame_source.hpp"
+#include "apps/session/model_stage.hpp"
 #include "haptic/contact_model.hpp"
 #include "haptic/device.hpp"
-#include "haptic/frame_source.hpp"
-#include "haptic/model_stage.hpp"
 #include "haptic/pipeline.hpp"
 #include "haptic/scripted_device.hpp"
 #include "haptic/servo_loop.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 
 struct SessionConfig {
-  double duration = 10;     // s
-  double camera_rate = 30;  // Hz
-  double fem_rate = 30;     // Hz
-  ServoConfig servo;        // rate = haptic rate
-  PipelineConfig pipeline;
+  double duration = 10;       // s
+  double camera_rate = 30;    // Hz
+  double fem_rate = 30;       // Hz
+  haptic::ServoConfig servo;  // rate = haptic rate
+  haptic::PipelineConfig pipeline;
   std::filesystem::path log;  // per-tick CSV; empty: none
   double dropout_start = -1;  // s; frames in [start, start + length) are flagged invalid
   double dropout_length = 0;  // s
@@ -41,7 +42,7 @@ struct SessionConfig {
 };
 
 struct SessionSummary {
-  TimingStats timing;
+  haptic::TimingStats timing;
   double duration = 0;
   std::uint64_t frames = 0, frames_invalid = 0;
   std::uint64_t solves = 0, models_rejected = 0;
@@ -73,7 +74,7 @@ struct SessionSummary {
 // Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to
 // `progress` when not null. Throws std::invalid_argument for bad rates or durations, std::runtime_error when
 // the log cannot be written.
-SessionSummary run_session(Device& device, ModelStage& model, const SessionConfig& config,
+SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& config,
                            std::ostream* progress, FrameSource* frames = nullptr);
 
 // The summary as JSON (ticks_total, ticks_late, ticks_missed, compute_us_p50, compute_us_p999,
@@ -83,6 +84,6 @@ void write_summary_json(const SessionSummary& summary, const std::filesystem::pa
 // The hand of the simulated PHANToM in a session: from 8 mm above (x0, y0, z0) (z0: the surface
 // height there at rest), press 4 mm into the surface, slide 10 mm along x and back, release; every
 // 4 s.
-Trajectory press_cycle(double x0, double y0, double z0 = 0);
+haptic::Trajectory press_cycle(double x0, double y0, double z0 = 0);
 
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

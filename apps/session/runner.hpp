@@ -1,4 +1,4 @@
-// haptic/session_runner.hpp
+// apps/session/runner.hpp
 // A session in the background: start() launches the vision (camera rate), model (FEM rate), servo
 // (haptic rate) and logger threads; a viewer thread polls snapshot() at its own rate; stop() or the
 // end of the duration ends it and wait() returns the timing summary. The servo loop stays lock-free
@@ -21,9 +21,9 @@
 #include <thread>
 #include <vector>
 
-#include "haptic/session.hpp"
+#include "apps/session/session.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 
 // What a viewer shows, copied out of the session (the viewer side may allocate).
 struct SessionSnapshot {
@@ -47,8 +47,8 @@ struct SessionSnapshot {
   double model_age = 0;   // s, age of the model in force at that tick
   bool watchdog = false;  // the watchdog holds the force at (or ramps it to) zero
   // What the loop ran at that tick (it follows set_collision / set_force_source within a tick).
-  CollisionMode collision = CollisionMode::robust;
-  ForceSource force_source = ForceSource::fem;
+  haptic::CollisionMode collision = haptic::CollisionMode::robust;
+  haptic::ForceSource force_source = haptic::ForceSource::fem;
   // Measured rates over the last ~0.5 s.
   double vision_fps = 0, fem_hz = 0, haptic_hz = 0;
   double refresh_ms_last = 0;  // duration of the newest model refresh
@@ -61,8 +61,8 @@ class SessionRunner {
  public:
   // device, model and frames (null: the stamped stand-in) must outlive the runner. config.duration
   // 0 runs until stop(). progress (once a second, from the logger thread) may be null.
-  SessionRunner(Device& device, ModelStage& model, SessionConfig config, FrameSource* frames = nullptr,
-                std::ostream* progress = nullptr);
+  SessionRunner(haptic::Device& device, ModelStage& model, SessionConfig config,
+                FrameSource* frames = nullptr, std::ostream* progress = nullptr);
   ~SessionRunner();  // stops and joins
   SessionRunner(const SessionRunner&) = delete;
   SessionRunner& operator=(const SessionRunner&) = delete;
@@ -82,8 +82,8 @@ class SessionRunner {
   // force cross-fades over PipelineConfig::switch_ramp_time). Before start() they set the initial
   // mode. Return false (and change nothing) when the model stage cannot serve the mode: fewer than
   // 3 paper nodes, or no Roark plate.
-  bool set_collision(CollisionMode mode);
-  bool set_force_source(ForceSource source);
+  bool set_collision(haptic::CollisionMode mode);
+  bool set_force_source(haptic::ForceSource source);
   // Non-blocking: copies the newest published state into out; false before start(). Call it from
   // one viewer thread only (it is the consumer side of two latest-value slots).
   bool snapshot(SessionSnapshot& out);
@@ -95,4 +95,4 @@ class SessionRunner {
   std::atomic<bool> loop_done_{false};
 };
 
-}  // namespace beatsim::haptic
+}  // namespace beatsim::session

@@ -1,4 +1,4 @@
-// apps/volume_output.hpp
+// apps/session/volume_output.hpp
 // `--vtk DIR` of session and view: hooks a render::VolumeRecorder onto the FEM model stage (the
 // FEM's full nodal field at its refresh, in the model thread) and supplies the fields from fem's
 // stress recovery (fem/stress.hpp, fem/element.hpp), so render needs no fem. Only with VTK.
@@ -11,15 +11,15 @@
 #include <stdexcept>
 #include <string>
 
-#include "apps/fem_stage.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/model_stage.hpp"
 #include "fem/element.hpp"  // von_mises
 #include "fem/stress.hpp"
-#include "haptic/model_stage.hpp"
 #include "mesh/scene.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "render/volume_recorder.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 
 // fem's Voigt order is xx yy zz yz xz xy with engineering shear strains; VTK/ParaView tensors
 // are XX YY ZZ XY YZ XZ with tensor shear (gamma/2), so ParaView's eigen/principal filters apply.
@@ -47,7 +47,7 @@ inline render::VolumeFields fem_volume_fields(const mesh::TetMesh& m, const mesh
 
 // Attaches a recorder writing DIR/volume_%05d.vtu and DIR/volume.pvd to the FEM stage. Throws
 // std::invalid_argument naming --vtk when the stage has no volume mesh (the synthetic stand-in).
-inline std::unique_ptr<render::VolumeRecorder> attach_volume_recorder(haptic::ModelStage& stage,
+inline std::unique_ptr<render::VolumeRecorder> attach_volume_recorder(ModelStage& stage,
                                                                       const std::filesystem::path& dir,
                                                                       double rate_hz) {
   const fem::FemModel* model = nullptr;
@@ -85,5 +85,5 @@ inline const char* volume_output_help() {
          "dropped (reported), never waited for.\n";
 }
 
-}  // namespace beatsim::app
+}  // namespace beatsim::session
 #endif  // BEATSIM_WITH_VTK

@@ -1,4 +1,4 @@
-// apps/session_stage.hpp
+// apps/session/stages.hpp
 // The model and vision stages of a session for a scene, wired once for `beatsim session` and the
 // live viewer: the membrane with the dot tracker on the twin's beating membrane or on recorded
 // frames, the heart patch with the SSD tracker on the twin's beating heart (both driving the FEM
@@ -10,24 +10,24 @@
 #include <stdexcept>
 #include <string>
 
-#include "apps/fem_stage.hpp"
-#include "apps/vision_stage.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/frame_source.hpp"
+#include "apps/session/model_stage.hpp"
+#include "apps/session/session.hpp"
+#include "apps/session/synthetic_stage.hpp"
+#include "apps/session/vision_stage.hpp"
 #include "fem/roark.hpp"
-#include "haptic/frame_source.hpp"
-#include "haptic/model_stage.hpp"
-#include "haptic/session.hpp"
-#include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "vision/rig.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 
 // The runtime settings both `session` and `view` take from the scene: the camera, FEM and haptic
 // rates, the servo's real-time request and spin, and the renderer's blend over one FEM period.
-inline haptic::SessionConfig session_config(const mesh::Scene& scene, double duration, bool realtime,
-                                            double spin_us) {
-  haptic::SessionConfig cfg;
+inline SessionConfig session_config(const mesh::Scene& scene, double duration, bool realtime,
+                                    double spin_us) {
+  SessionConfig cfg;
   cfg.duration = duration;
   cfg.camera_rate = scene.rates.camera;
   cfg.fem_rate = scene.rates.fem;
@@ -50,8 +50,8 @@ struct SessionStageOptions {
 };
 
 struct SessionStages {
-  std::unique_ptr<haptic::ModelStage> model;
-  std::unique_ptr<haptic::FrameSource> frames;  // null: scripted motion (the stamped stand-in)
+  std::unique_ptr<ModelStage> model;
+  std::unique_ptr<FrameSource> frames;  // null: scripted motion (the stamped stand-in)
 };
 
 // Throws std::invalid_argument naming the option for a bad combination. Progress (rendering,
@@ -68,8 +68,8 @@ inline SessionStages make_session_stages(const mesh::Scene& scene, const Session
   const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
                          scene.membrane.thickness};
   SessionStages out;
-  std::unique_ptr<haptic::ModelStage>& stage = out.model;
-  std::unique_ptr<haptic::FrameSource>& frames = out.frames;
+  std::unique_ptr<ModelStage>& stage = out.model;
+  std::unique_ptr<FrameSource>& frames = out.frames;
   if (heart) {
     if (args.model != "fem")
       throw std::invalid_argument("--model '" + args.model + "': the heart patch is fem only");
@@ -124,7 +124,7 @@ inline SessionStages make_session_stages(const mesh::Scene& scene, const Session
     fem->set_roark(roark_plate_of(scene));
     stage = std::move(fem);
   } else if (args.model == "synthetic") {
-    stage = std::make_unique<haptic::SyntheticMembrane>(
+    stage = std::make_unique<SyntheticStage>(
         haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius,
                                         .centre_stiffness = fem::roark_force_from_deflection(1.0, 0.0, plate),
                                         .contact_nodes = std::max(3, args.contact_nodes)},
@@ -135,4 +135,4 @@ inline SessionStages make_session_stages(const mesh::Scene& scene, const Session
   return out;
 }
 
-}  // namespace beatsim::app
+}  // namespace beatsim::session

@@ -1,4 +1,4 @@
-// apps/fem_stage.hpp
+// apps/session/fem_stage.hpp
 // Wires fem into a session as its model stage (haptic knows fem's LocalModel only, so the wiring
 // lives here). Two stages share the top face as the haptic surface and the contact-node choice:
 // - FemMembraneStage (scripted motion): FemModel clamped at the side wall; per refresh the clamp is
@@ -21,19 +21,19 @@
 #include <string>
 #include <vector>
 
+#include "apps/session/model_stage.hpp"
 #include "fem/condensation.hpp"
 #include "fem/constraints.hpp"
 #include "fem/contact_condenser.hpp"
 #include "fem/model.hpp"
 #include "fem/roark.hpp"
 #include "fem/vision_driven.hpp"
-#include "haptic/model_stage.hpp"
 #include "haptic/synthetic_membrane.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
 #include "mesh/surface.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 
 // The top face of a tet mesh (node set "top"), split through the mid-edge nodes of quadratic
 // faces so every top node is a surface vertex, as the haptic surface.
@@ -151,7 +151,7 @@ inline std::vector<int> choose_contact_nodes(const fem::FemModel& model, const h
   return c;
 }
 
-class FemMembraneStage final : public haptic::ModelStage {
+class FemMembraneStage final : public ModelStage {
  public:
   FemMembraneStage(const mesh::Scene& scene, haptic::RimMotion rim, int contact_nodes = 6)
       : FemMembraneStage(mesh::make_mesh(scene), scene.material, std::move(rim), contact_nodes) {}
@@ -172,8 +172,14 @@ class FemMembraneStage final : public haptic::ModelStage {
     state_ = model_.make_state();
   }
 
+  bool update(const TrackedFrame& frame, const haptic::ContactFeedback& fb, std::uint64_t sequence,
+              haptic::ContactModel& out) override {
+    refresh(frame.time, fb, sequence, out);
+    return true;
+  }
+  // The refresh at session time t: the clamp moved by the scripted motion.
   void refresh(double t, const haptic::ContactFeedback& fb, std::uint64_t sequence,
-               haptic::ContactModel& out) override {
+               haptic::ContactModel& out) {
     const auto& con = model_.constrained_nodes();
     const mesh::TetMesh& m = model_.mesh();
     for (std::size_t k = 0; k < con.size(); ++k)
@@ -252,7 +258,7 @@ class FemMembraneStage final : public haptic::ModelStage {
 // superposition solve gives the field, and the local model of the contact nodes is built on that
 // state. The stylus load is not fed back here: the tracked shape is measured, and the renderer
 // adds the stylus's own indentation through the local compliance (f_c0 = 0).
-class FemVisionStage final : public haptic::ModelStage {
+class FemVisionStage final : public ModelStage {
  public:
   FemVisionStage(const mesh::TetMesh& tets, const mesh::Material& material, const std::vector<int>& held,
                  std::vector<int> tracked, int contact_nodes, std::string what,
@@ -269,11 +275,7 @@ class FemVisionStage final : public haptic::ModelStage {
     d_.resize(static_cast<Eigen::Index>(tracked_.size()), 3);
   }
 
-  void refresh(double, const haptic::ContactFeedback&, std::uint64_t, haptic::ContactModel&) override {
-    throw std::logic_error("FemVisionStage is driven by tracked frames (update), not by time");
-  }
-
-  bool update(const haptic::TrackedFrame& frame, const haptic::ContactFeedback& fb, std::uint64_t sequence,
+  bool update(const TrackedFrame& frame, const haptic::ContactFeedback& fb, std::uint64_t sequence,
               haptic::ContactModel& out) override {
     if (frame.points.size() != tracked_.size() || frame.point_valid.size() != tracked_.size())
       throw std::runtime_error("session: a tracked frame has " + std::to_string(frame.points.size()) +
@@ -364,4 +366,4 @@ class FemVisionStage final : public haptic::ModelStage {
   std::optional<RoarkPlate> roark_;
 };
 
-}  // namespace beatsim::app
+}  // namespace beatsim::session

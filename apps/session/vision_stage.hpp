@@ -1,8 +1,8 @@
-// apps/vision_stage.hpp
+// apps/session/vision_stage.hpp
 // The vision stage of a session, wired here because haptic knows no vision: stereo frames (a loop
 // pre-rendered once by the digital twin, or recorded frames as `beatsim track` reads them) played
 // at the camera rate, each tracked by the real dot tracker (vision/dot_tracker.hpp: rectification,
-// blobs, scanline matching, triangulation) into a haptic::TrackedFrame. A frame with a lost dot
+// blobs, scanline matching, triangulation) into a TrackedFrame. A frame with a lost dot
 // is still delivered with that dot invalid (the FEM holds it); a frame where the tracker sees too
 // few dots is flagged invalid (the last good model stays in force).
 #pragma once
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "haptic/frame_source.hpp"
+#include "apps/session/frame_source.hpp"
 #include "mesh/scene.hpp"
 #include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
@@ -27,7 +27,7 @@
 #include "vision/twin_heart.hpp"
 #include "vision/twin_membrane.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 
 struct StereoLoop {
   std::vector<vision::StereoImages> frames;
@@ -154,7 +154,7 @@ inline StereoLoop render_beating_heart(const mesh::Scene& scene, const vision::S
 
 // The SSD correlation tracker (paper 3.4), one per tracked point, seeded at the given pixels of the
 // first left image, on the frames of a loop.
-class SsdTrackedFrames final : public haptic::FrameSource {
+class SsdTrackedFrames final : public FrameSource {
  public:
   SsdTrackedFrames(const vision::StereoRig& rig, std::vector<Eigen::Vector2d> seeds, StereoLoop loop,
                    double min_valid_fraction = 0.5)
@@ -167,7 +167,7 @@ class SsdTrackedFrames final : public haptic::FrameSource {
     for (std::size_t i = 0; i < seeds_.size(); ++i)
       trackers_.push_back(std::make_unique<vision::SsdTracker>(*rect_));
   }
-  void track(std::uint64_t k, double t, haptic::TrackedFrame& frame) override {
+  void track(std::uint64_t k, double t, TrackedFrame& frame) override {
     const vision::StereoImages& img = loop_.frames[static_cast<std::size_t>(k % loop_.frames.size())];
     frame.time = t;
     frame.sequence = k;
@@ -201,7 +201,7 @@ class SsdTrackedFrames final : public haptic::FrameSource {
 };
 
 // The real dot tracker on the frames of a loop, frame k of the session = loop frame k mod N.
-class DotTrackedFrames final : public haptic::FrameSource {
+class DotTrackedFrames final : public FrameSource {
  public:
   // min_valid: a frame with fewer valid dots is flagged invalid.
   DotTrackedFrames(const vision::StereoRig& rig, std::vector<Eigen::Vector2d> layout, StereoLoop loop,
@@ -217,7 +217,7 @@ class DotTrackedFrames final : public haptic::FrameSource {
     tracker_ = std::make_unique<vision::DotTracker>(*rect_, std::move(layout), params);
   }
 
-  void track(std::uint64_t k, double t, haptic::TrackedFrame& frame) override {
+  void track(std::uint64_t k, double t, TrackedFrame& frame) override {
     const vision::StereoImages& img = loop_.frames[static_cast<std::size_t>(k % loop_.frames.size())];
     const vision::TrackedNodes& nodes = tracker_->track(img.left, img.right);
     frame.time = t;
@@ -247,4 +247,4 @@ class DotTrackedFrames final : public haptic::FrameSource {
   std::unique_ptr<vision::DotTracker> tracker_;
 };
 
-}  // namespace beatsim::app
+}  // namespace beatsim::session

@@ -11,10 +11,11 @@
 #include <cmath>
 #include <string>
 
-#include "apps/fem_stage.hpp"
-#include "apps/volume_output.hpp"
+#include "apps/session/fem_stage.hpp"
+#include "apps/session/frame_source.hpp"
+#include "apps/session/synthetic_stage.hpp"
+#include "apps/session/volume_output.hpp"
 #include "fem/stress.hpp"
-#include "haptic/frame_source.hpp"
 #include "haptic/surface.hpp"
 #include "mesh/make_mesh.hpp"
 #include "mesh/scene.hpp"
@@ -22,8 +23,10 @@
 #include "tests/support/run_command.hpp"
 #include "tests/support/test_support.hpp"
 
-namespace beatsim::app {
+namespace beatsim::session {
 namespace {
+
+using namespace beatsim::haptic;  // the servo core's values the stages fill
 namespace fs = std::filesystem;
 
 struct Grid {
@@ -129,7 +132,7 @@ TEST(VolumeOutput, RecordsTheVisionDrivenState) {
   const std::vector<int> dots = tets.set("dots");
   FemVisionStage stage(tets, scene.material, tets.set("clamp"), dots, 6, "test");
   auto rec = attach_volume_recorder(stage, dir, 0);  // every good frame
-  haptic::TrackedFrame frame;
+  session::TrackedFrame frame;
   frame.valid = true;
   frame.point_valid.assign(dots.size(), 1);
   haptic::ContactFeedback fb;
@@ -166,8 +169,8 @@ TEST(VolumeOutput, RecordsTheVisionDrivenState) {
 
 TEST(VolumeOutput, RefusesAStageWithoutAVolumeMesh) {
   const mesh::Scene scene = mesh::load_scene("membrane", {});
-  haptic::SyntheticMembrane synthetic(haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius},
-                                      haptic::beating_rim(scene.membrane.radius));
+  SyntheticStage synthetic(haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius},
+                           haptic::beating_rim(scene.membrane.radius));
   EXPECT_THROW(attach_volume_recorder(synthetic, test::scratch_dir("volume_none"), 10),
                std::invalid_argument);
 }
@@ -237,4 +240,4 @@ TEST(VolumeOutputCli, BadVolumeOptionsExitWithTwo) {
 }
 
 }  // namespace
-}  // namespace beatsim::app
+}  // namespace beatsim::session
