@@ -6,10 +6,11 @@
 // logger thread (the newest tick, rates) through wait-free latest-value slots, never the loop's
 // own data.
 //
-// Thread placement (when config.pin_cpus and there are >= 2 CPUs): the servo thread alone on the
-// last CPU, vision/model/logger (and the caller's viewer, which should not be real time) on the
-// others; SCHED_FIFO when permitted (servo above the workers), timer slack 1 ns, a prefaulted stack
-// and mlockall. The summary states what was granted and what stalled the servo thread.
+// One worker type per thread (apps/session/workers.hpp). Thread placement (apps/session/platform.hpp;
+// when config.pin_cpus and there are >= 2 CPUs): the servo thread alone on the last CPU,
+// vision/model/logger (and the caller's viewer, which should not be real time) on the others;
+// SCHED_FIFO when permitted (servo above the workers), timer slack 1 ns, a prefaulted stack and
+// mlockall. The summary states what was granted and what stalled the servo thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -74,7 +75,7 @@ class SessionRunner {
   // Asks every thread to finish (the servo loop ends at its next tick). Non-blocking.
   void stop();
   // False once the servo loop has ended (duration reached or stop()).
-  bool running() const { return started_ && !loop_done_.load(std::memory_order_acquire); }
+  bool running() const;
   // Blocks until the servo loop ends, joins every thread, closes the device; returns the summary.
   // Throws what a worker thread threw (e.g. the frame source failed). Idempotent.
   SessionSummary wait();
@@ -92,7 +93,6 @@ class SessionRunner {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool started_ = false;
-  std::atomic<bool> loop_done_{false};
 };
 
 }  // namespace beatsim::session
