@@ -4,12 +4,14 @@
 #include <memory>
 
 #include "apps/command.hpp"
+#include "apps/session/devices.hpp"
 #include "apps/session/session.hpp"
 #include "apps/session/stages.hpp"
-#include "apps/session/volume_output.hpp"
-#include "haptic/scripted_device.hpp"
-#include "haptic/simulated_phantom.hpp"
+#include "haptic/modes.hpp"
 #include "mesh/scene.hpp"
+#ifdef BEATSIM_WITH_VTK
+#include "apps/session/volume_output.hpp"
+#endif
 
 namespace beatsim::app {
 namespace {
@@ -43,36 +45,17 @@ struct SessionArgs {
   double vtk_rate = 10;  // Hz of session time, 0: every FEM refresh
 };
 
-void run(const SessionArgs& args) {
-  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  if (scene.kind == mesh::SceneKind::heart_patch && args.vision != "twin")  // before the device is built
-    throw std::invalid_argument("--vision '" + args.vision +
-                                "': the heart patch runs on the twin's beating heart (--vision twin) only");
-  const haptic::CollisionMode collision = haptic::parse_collision(args.collision);  // before any meshing
-  const haptic::ForceSource force = haptic::parse_force_source(args.force);
-  if (force == haptic::ForceSource::roark && args.vision == "scripted" && args.model == "synthetic")
-    throw std::invalid_argument("--force roark: the synthetic model has no Roark plate (use --model fem)");
-  const double period = 1 / scene.rates.haptic;
-  std::unique_ptr<haptic::Device> device;
-  if (args.device == "phantom-sim") {
-    // On the heart patch the hand presses the dome near its top (z = dome height at rest).
-    const double z0 =
-        scene.kind == mesh::SceneKind::heart_patch
-            ? scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
-                                              9.0 / (0.25 * scene.heart.width * scene.heart.width)))
-            : 0.0;
-    device = std::make_unique<haptic::SimulatedPhantom>(session::press_cycle(4, 3, z0), period);
-  } else if (args.device.rfind("scripted:", 0) == 0) {
-    const std::string file = args.device.substr(9);
-    device = std::make_unique<haptic::ScriptedDevice>(
-        haptic::load_trajectory_csv(file), period, haptic::phantom_premium_15a_limits(),
-        static_cast<std::size_t>(args.duration * scene.rates.haptic) + 16);
-  } else {
-    throw std::invalid_argument("--device '" + args.device + "': expected phantom-sim or scripted:FILE");
-  }
+// The heart patch's simulated hand presses the dome near its top (z = dome height at rest there).
+double press_height(const mesh::Scene& scene) {
+  if (scene.kind != mesh::SceneKind::heart_patch) return 0.0;
+  return scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
+                                         9.0 / (0.25 * scene.heart.width * scene.heart.width)));
+}
+
+session::SessionStageOptions stage_options(const SessionArgs& args) {
   session::SessionStageOptions so;
-  so.vision = args.vision;
-  so.model = args.model;
+  so.vision = session::parse_vision(args.vision);
+  so.model = session::parse_model(args.model);
   so.contact_nodes = args.contact_nodes;
   so.left = args.left;
   so.right = args.right;
@@ -81,22 +64,16 @@ void run(const SessionArgs& args) {
   so.twin_frames = args.twin_frames;
   so.beat_amplitude = args.beat_amplitude;
   so.supersample = args.supersample;
-  session::SessionStages stages = session::make_session_stages(scene, so, &std::cerr);
-  std::unique_ptr<session::ModelStage>& stage = stages.model;
-  std::unique_ptr<session::FrameSource>& frames = stages.frames;
-  session::ModelStage& model = *stage;
-#ifdef BEATSIM_WITH_VTK
-  std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
-  if (!args.vtk.empty()) volume = session::attach_volume_recorder(model, args.vtk, args.vtk_rate);
-#else
-  if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
-#endif
+  return so;
+}
+
+session::SessionConfig config_of(const SessionArgs& args, const mesh::Scene& scene) {
   session::SessionConfig cfg = session::session_config(scene, args.duration, !args.no_realtime, args.spin_us);
   cfg.pin_cpus = !args.no_pin;
   cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
-  cfg.pipeline.collision = collision;
-  cfg.pipeline.force_source = force;
+  cfg.pipeline.collision = haptic::parse_collision(args.collision);
+  cfg.pipeline.force_source = haptic::parse_force_source(args.force);
   cfg.log = args.log;
   if (!args.dropout.empty()) {
     const auto colon = args.dropout.find(':');
@@ -107,13 +84,36 @@ void run(const SessionArgs& args) {
     if (!(cfg.dropout_length > 0))
       throw std::invalid_argument("--vision-dropout '" + args.dropout + "': LENGTH must be > 0");
   }
-  std::cerr << "session: " << device->name() << ", model: " << model.name() << "; vision: "
-            << (frames ? frames->name() : "scripted motion (no tracking): the clamp moves by a scripted beat")
+  return cfg;
+}
+
+void run(const SessionArgs& args) {
+  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
+  // Every mode is parsed and checked before the device is built or anything is meshed.
+  const session::SessionStageOptions so = stage_options(args);
+  session::check_stage_options(scene, so);
+  const session::SessionConfig cfg = config_of(args, scene);
+  if (cfg.pipeline.force_source == haptic::ForceSource::roark && so.vision == session::VisionKind::scripted &&
+      so.model == session::ModelKind::synthetic)
+    throw std::invalid_argument("--force roark: the synthetic model has no Roark plate (use --model fem)");
+  const session::SessionDevice device = session::make_device(
+      session::parse_device(args.device, false), scene.rates.haptic, args.duration, press_height(scene));
+  session::SessionStages stages = session::make_session_stages(scene, so, &std::cerr);
+#ifdef BEATSIM_WITH_VTK
+  std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
+  if (!args.vtk.empty()) volume = session::attach_volume_recorder(stages, args.vtk, args.vtk_rate);
+#else
+  if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
+#endif
+  std::cerr << "session: " << device.device->name() << ", model: " << stages.model->name() << "; vision: "
+            << (stages.frames ? stages.frames->name()
+                              : "scripted motion (no tracking): the clamp moves by a scripted beat")
             << ", " << cfg.camera_rate << " Hz; collision " << args.collision << ", force "
             << (cfg.pipeline.force_source == haptic::ForceSource::roark ? session::roark_plate_of(scene).label
                                                                         : std::string("fem (local model)"))
             << "\n";
-  const session::SessionSummary s = session::run_session(*device, model, cfg, &std::cerr, frames.get());
+  const session::SessionSummary s =
+      session::run_session(*device.device, *stages.model, cfg, &std::cerr, stages.frames.get());
   if (!args.summary.empty()) session::write_summary_json(s, args.summary);
 #ifdef BEATSIM_WITH_VTK
   if (volume) {
@@ -122,23 +122,7 @@ void run(const SessionArgs& args) {
               << volume->dropped() << " dropped: writer behind)\n";
   }
 #endif
-  const auto& t = s.timing;
-  std::cout << "model refresh " << s.solve_ms_mean << " ms mean, " << s.solve_ms_max << " ms max; tracking "
-            << s.track_ms_mean << " ms mean, " << s.track_ms_max << " ms max; " << s.frames << " frames ("
-            << s.frames_invalid << " flagged, " << s.frames_skipped << " skipped), " << s.models_rejected
-            << " models rejected\n";
-  if (s.solve_ms_mean > 1e3 / cfg.fem_rate)
-    std::cerr << "session: warning: model refreshes took " << s.solve_ms_mean
-              << " ms on average, longer than the " << 1e3 / cfg.fem_rate
-              << " ms FEM period; coarsen the mesh (--set mesh.edge_length=6) or use "
-              << "fewer --contact-nodes; the watchdog holds the force at zero while the model is older than "
-                 "200 ms\n";
-  std::cout << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " ("
-            << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
-            << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "
-            << t.force_max_N << " N, " << s.solves << " solves (" << s.solve_ms_mean << " ms mean), "
-            << t.scheduling << ", servo on " << s.servo_cpu << "\n";
-  if (t.ticks_late > 0 || t.ticks_missed > 0) std::cout << "late/missed: " << s.missed_reason << "\n";
+  session::print_summary(s, cfg.fem_rate, std::cout, std::cerr);
 }
 
 const Command command(60, [](CLI::App& root) {

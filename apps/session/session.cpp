@@ -2,28 +2,12 @@
 
 #include <cmath>
 #include <fstream>
-#include <numbers>
+#include <ostream>
 #include <stdexcept>
 
 #include "apps/session/runner.hpp"
 
 namespace beatsim::session {
-
-haptic::Trajectory press_cycle(double x0, double y0, double z0) {
-  return [x0, y0, z0](double t) {
-    const double c = std::fmod(t, 4.0);
-    double z = 8, x = x0;
-    if (c < 1) {
-      z = 8 - 12 * c;  // down to -4 mm
-    } else if (c < 3) {
-      z = -4;
-      x = x0 + 5 * (1 - std::cos(std::numbers::pi * (c - 1)));  // out 10 mm along x and back
-    } else {
-      z = -4 + 12 * (c - 3);
-    }
-    return Eigen::Vector3d(x, y0, z0 + z);
-  };
-}
 
 SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& cfg,
                            std::ostream* progress, FrameSource* frames) {
@@ -32,6 +16,25 @@ SessionSummary run_session(haptic::Device& device, ModelStage& model, const Sess
   SessionRunner runner(device, model, cfg, frames, progress);
   runner.start();
   return runner.wait();
+}
+
+void print_summary(const SessionSummary& s, double fem_rate, std::ostream& out, std::ostream& err) {
+  const auto& t = s.timing;
+  out << "model refresh " << s.solve_ms_mean << " ms mean, " << s.solve_ms_max << " ms max; tracking "
+      << s.track_ms_mean << " ms mean, " << s.track_ms_max << " ms max; " << s.frames << " frames ("
+      << s.frames_invalid << " flagged, " << s.frames_skipped << " skipped), " << s.models_rejected
+      << " models rejected\n";
+  if (s.solve_ms_mean > 1e3 / fem_rate)
+    err << "session: warning: model refreshes took " << s.solve_ms_mean << " ms on average, longer than the "
+        << 1e3 / fem_rate << " ms FEM period; coarsen the mesh (--set mesh.edge_length=6) or use "
+        << "fewer --contact-nodes; the watchdog holds the force at zero while the model is older than "
+           "200 ms\n";
+  out << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " (" << 100 * t.within_fraction
+      << " % within +-0.2 ms), ticks_missed " << t.ticks_missed << ", compute p50 " << t.compute_us_p50
+      << " us, p99.9 " << t.compute_us_p999 << " us, force max " << t.force_max_N << " N, " << s.solves
+      << " solves (" << s.solve_ms_mean << " ms mean), " << t.scheduling << ", servo on " << s.servo_cpu
+      << "\n";
+  if (t.ticks_late > 0 || t.ticks_missed > 0) out << "late/missed: " << s.missed_reason << "\n";
 }
 
 void write_summary_json(const SessionSummary& s, const std::filesystem::path& file) {

@@ -20,7 +20,6 @@
 #include "haptic/contact_model.hpp"
 #include "haptic/device.hpp"
 #include "haptic/pipeline.hpp"
-#include "haptic/scripted_device.hpp"
 #include "haptic/servo_loop.hpp"
 
 namespace beatsim::session {
@@ -77,13 +76,12 @@ struct SessionSummary {
 SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& config,
                            std::ostream* progress, FrameSource* frames = nullptr);
 
+// The summary's figures as `beatsim session` prints them: refresh and tracking times and frame
+// counts, then the servo's ticks, to out; a warning when refreshes outran the FEM period, to err.
+void print_summary(const SessionSummary& summary, double fem_rate, std::ostream& out, std::ostream& err);
+
 // The summary as JSON (ticks_total, ticks_late, ticks_missed, compute_us_p50, compute_us_p999,
 // force_max_N and the rest).
 void write_summary_json(const SessionSummary& summary, const std::filesystem::path& file);
-
-// The hand of the simulated PHANToM in a session: from 8 mm above (x0, y0, z0) (z0: the surface
-// height there at rest), press 4 mm into the surface, slide 10 mm along x and back, release; every
-// 4 s.
-haptic::Trajectory press_cycle(double x0, double y0, double z0 = 0);
 
 }  // namespace beatsim::session

@@ -1,20 +1,16 @@
 // apps/session/volume_output.hpp
 // `--vtk DIR` of session and view: hooks a render::VolumeRecorder onto the FEM model stage (the
 // FEM's full nodal field at its refresh, in the model thread) and supplies the fields from fem's
-// stress recovery (fem/stress.hpp, fem/element.hpp), so render needs no fem. Only with VTK.
+// stress recovery (fem/stress.hpp, fem/element.hpp), so render needs no fem. Only with VTK
+// (beatsim::session_view).
 #pragma once
-#ifdef BEATSIM_WITH_VTK
 
 #include <Eigen/Core>
+
 #include <filesystem>
 #include <memory>
-#include <stdexcept>
-#include <string>
 
-#include "apps/session/fem_stage.hpp"
-#include "apps/session/model_stage.hpp"
-#include "fem/element.hpp"  // von_mises
-#include "fem/stress.hpp"
+#include "apps/session/stages.hpp"
 #include "mesh/scene.hpp"
 #include "mesh/tet_mesh.hpp"
 #include "render/volume_recorder.hpp"
@@ -23,67 +19,20 @@ namespace beatsim::session {
 
 // fem's Voigt order is xx yy zz yz xz xy with engineering shear strains; VTK/ParaView tensors
 // are XX YY ZZ XY YZ XZ with tensor shear (gamma/2), so ParaView's eigen/principal filters apply.
-inline render::VolumeFields fem_volume_fields(const mesh::TetMesh& m, const mesh::Material& material,
-                                              const Eigen::VectorXd& u) {
-  render::VolumeFields f;
-  f.displacement = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-      u.data(), m.node_count(), 3);
-  const Eigen::MatrixXd eps = fem::element_strains(m, u);
-  const Eigen::MatrixXd sig = fem::element_stresses(m, material, u);
-  f.stress.resize(m.tet_count(), 6);
-  f.strain.resize(m.tet_count(), 6);
-  f.von_mises.resize(m.tet_count());
-  constexpr int to_vtk[6] = {0, 1, 2, 5, 3, 4};  // VTK column k holds fem component to_vtk[k]
-  for (int e = 0; e < m.tet_count(); ++e) {
-    for (int k = 0; k < 6; ++k) {
-      f.stress(e, k) = sig(e, to_vtk[k]);
-      f.strain(e, k) = (k < 3 ? 1.0 : 0.5) * eps(e, to_vtk[k]);
-    }
-    f.von_mises(e) = fem::von_mises(sig.row(e).transpose());
-  }
-  f.tensors_at = render::At::cells;
-  return f;
-}
+render::VolumeFields fem_volume_fields(const mesh::TetMesh& m, const mesh::Material& material,
+                                       const Eigen::VectorXd& u);
 
-// Attaches a recorder writing DIR/volume_%05d.vtu and DIR/volume.pvd to the FEM stage. Throws
-// std::invalid_argument naming --vtk when the stage has no volume mesh (the synthetic stand-in).
-inline std::unique_ptr<render::VolumeRecorder> attach_volume_recorder(ModelStage& stage,
-                                                                      const std::filesystem::path& dir,
-                                                                      double rate_hz) {
-  const fem::FemModel* model = nullptr;
-  auto* membrane = dynamic_cast<FemMembraneStage*>(&stage);
-  auto* vision = dynamic_cast<FemVisionStage*>(&stage);
-  if (membrane) model = &membrane->model();
-  if (vision) model = &vision->solver().model();
-  if (model == nullptr)
-    throw std::invalid_argument("--vtk " + dir.string() + ": the model '" + stage.name() +
-                                "' has no volume mesh (use --model fem)");
-  const mesh::Material material = model->material();
-  render::VolumeRecorderOptions o;
-  o.rate_hz = rate_hz;
-  auto rec = std::make_unique<render::VolumeRecorder>(
-      dir, model->mesh(),
-      [material](const mesh::TetMesh& m, const Eigen::VectorXd& u) {
-        return fem_volume_fields(m, material, u);
-      },
-      o);
-  render::VolumeRecorder* r = rec.get();
-  auto hook = [r](double t, const fem::FemState& s) { r->offer(t, s.u); };
-  if (membrane) membrane->on_state(hook);
-  if (vision) vision->on_state(hook);
-  return rec;
-}
+// Attaches a recorder writing DIR/volume_%05d.vtu and DIR/volume.pvd to a FEM stage.
+std::unique_ptr<render::VolumeRecorder> attach_volume_recorder(FemStage& stage,
+                                                               const std::filesystem::path& dir,
+                                                               double rate_hz);
+// The same for a session's stages; throws std::invalid_argument naming --vtk when the model has no
+// volume mesh (the synthetic stand-in).
+std::unique_ptr<render::VolumeRecorder> attach_volume_recorder(const SessionStages& stages,
+                                                               const std::filesystem::path& dir,
+                                                               double rate_hz);
 
 // Help text shared by session and view.
-inline const char* volume_output_help() {
-  return "--vtk DIR writes the FEM volume as the session runs: open DIR/volume.pvd in ParaView (one\n"
-         "animation at the true session times; DIR/volume_00000.vtu ... are its steps, tet4 or tet10\n"
-         "cells at the rest positions). Arrays: point \"displacement\" (mm, 3; Warp By Vector shows the\n"
-         "deformed tissue), cell \"stress\" (MPa, 6: XX YY ZZ XY YZ XZ, at each tet's centroid), cell\n"
-         "\"strain\" (dimensionless, 6, tensor shear), cell \"von_mises\" (MPa). --vtk-rate caps the steps\n"
-         "per session second (0: every FEM refresh); states arriving while the writer is 8 behind are\n"
-         "dropped (reported), never waited for.\n";
-}
+const char* volume_output_help();
 
 }  // namespace beatsim::session
-#endif  // BEATSIM_WITH_VTK

@@ -15,6 +15,7 @@
 #include "apps/session/fem_stage.hpp"
 #include "apps/session/runner.hpp"
 #include "apps/session/vision_stage.hpp"
+#include "fem/condensation.hpp"
 #include "fem/constraints.hpp"
 #include "fem/model.hpp"
 #include "haptic/contact_model.hpp"

@@ -13,7 +13,7 @@
 
 #include "apps/session/fem_stage.hpp"
 #include "apps/session/frame_source.hpp"
-#include "apps/session/synthetic_stage.hpp"
+#include "apps/session/stages.hpp"
 #include "apps/session/volume_output.hpp"
 #include "fem/stress.hpp"
 #include "haptic/surface.hpp"
@@ -169,8 +169,10 @@ TEST(VolumeOutput, RecordsTheVisionDrivenState) {
 
 TEST(VolumeOutput, RefusesAStageWithoutAVolumeMesh) {
   const mesh::Scene scene = mesh::load_scene("membrane", {});
-  SyntheticStage synthetic(haptic::SyntheticMembraneConfig{.radius = scene.membrane.radius},
-                           haptic::beating_rim(scene.membrane.radius));
+  SessionStageOptions options;
+  options.vision = VisionKind::scripted;
+  options.model = ModelKind::synthetic;
+  const SessionStages synthetic = make_session_stages(scene, options, nullptr);
   EXPECT_THROW(attach_volume_recorder(synthetic, test::scratch_dir("volume_none"), 10),
                std::invalid_argument);
 }
