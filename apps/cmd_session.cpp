@@ -125,6 +125,54 @@ void run(const SessionArgs& args) {
   session::print_summary(s, cfg.fem_rate, std::cout, std::cerr);
 }
 
+void add_options(CLI::App& cmd, SessionArgs& args) {
+  add_scene_options(cmd, args.scene);
+  cmd.add_option("--device", args.device, "phantom-sim or scripted:FILE")->capture_default_str();
+  cmd.add_option("--duration", args.duration, "Session length, s")->capture_default_str();
+  cmd.add_option("--log", args.log, "Per-tick CSV output file");
+  cmd.add_option("--summary", args.summary, "Timing summary JSON output file");
+  cmd.add_option("--coupling", args.coupling,
+                 "Virtual coupling stiffness, N/mm (clamped to the device's stable stiffness)")
+      ->capture_default_str();
+  cmd.add_option("--vision-dropout", args.dropout,
+                 "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
+                 "watchdog; the last good model stays in force)");
+  cmd.add_flag("--no-realtime", args.no_realtime, "Do not ask for SCHED_FIFO");
+  cmd.add_flag("--no-pin", args.no_pin, "Do not pin the servo thread to its own CPU");
+  cmd.add_flag("--no-stall-probe", args.no_probe,
+               "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
+  cmd.add_option("--vision", args.vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
+      ->capture_default_str();
+  cmd.add_option("--left", args.left, "Recorded left images: printf pattern, glob or video");
+  cmd.add_option("--right", args.right, "Recorded right images, the same way");
+  cmd.add_option("--stereo-video", args.stereo_video, "One side-by-side stereo video (left | right)");
+  cmd.add_option("--rig", args.rig, "Rig file (default: the scene's rig)");
+  cmd.add_option("--twin-frames", args.twin_frames, "Twin: frames per beat (beat = camera rate / frames)")
+      ->capture_default_str();
+  cmd.add_option("--beat-amplitude", args.beat_amplitude, "Twin: peak bulge of the membrane, mm")
+      ->capture_default_str();
+  cmd.add_option("--supersample", args.supersample, "Twin: anti-aliasing samples per pixel side")
+      ->capture_default_str();
+  cmd.add_option("--model", args.model,
+                 "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
+                 "membrane (fast stand-in)")
+      ->capture_default_str();
+  cmd.add_option("--spin-us", args.spin_us,
+                 "Busy-wait this long before each deadline instead of sleeping: the servo thread keeps "
+                 "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
+                 "one CPU; 50 frees it at the price of late ticks under load), us")
+      ->capture_default_str();
+  cmd.add_option("--collision", args.collision, "Collision test: robust or paper")->capture_default_str();
+  cmd.add_option("--force", args.force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
+  cmd.add_option("--contact-nodes", args.contact_nodes, "Nodes of the local model, 1..12")
+      ->capture_default_str();
+  cmd.add_option("--vtk", args.vtk,
+                 "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
+  cmd.add_option("--vtk-rate", args.vtk_rate,
+                 "Volume steps per session second at most (0: every refresh), Hz")
+      ->capture_default_str();
+}
+
 const Command command(60, [](CLI::App& root) {
   auto args = std::make_shared<SessionArgs>();
   CLI::App* cmd = root.add_subcommand(
@@ -160,51 +208,7 @@ const Command command(60, [](CLI::App& root) {
           + std::string(session::volume_output_help())
 #endif
   );
-  add_scene_options(*cmd, args->scene);
-  cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
-  cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
-  cmd->add_option("--log", args->log, "Per-tick CSV output file");
-  cmd->add_option("--summary", args->summary, "Timing summary JSON output file");
-  cmd->add_option("--coupling", args->coupling,
-                  "Virtual coupling stiffness, N/mm (clamped to the device's stable stiffness)")
-      ->capture_default_str();
-  cmd->add_option("--vision-dropout", args->dropout,
-                  "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
-                  "watchdog; the last good model stays in force)");
-  cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
-  cmd->add_flag("--no-pin", args->no_pin, "Do not pin the servo thread to its own CPU");
-  cmd->add_flag("--no-stall-probe", args->no_probe,
-                "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
-  cmd->add_option("--vision", args->vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
-      ->capture_default_str();
-  cmd->add_option("--left", args->left, "Recorded left images: printf pattern, glob or video");
-  cmd->add_option("--right", args->right, "Recorded right images, the same way");
-  cmd->add_option("--stereo-video", args->stereo_video, "One side-by-side stereo video (left | right)");
-  cmd->add_option("--rig", args->rig, "Rig file (default: the scene's rig)");
-  cmd->add_option("--twin-frames", args->twin_frames, "Twin: frames per beat (beat = camera rate / frames)")
-      ->capture_default_str();
-  cmd->add_option("--beat-amplitude", args->beat_amplitude, "Twin: peak bulge of the membrane, mm")
-      ->capture_default_str();
-  cmd->add_option("--supersample", args->supersample, "Twin: anti-aliasing samples per pixel side")
-      ->capture_default_str();
-  cmd->add_option("--model", args->model,
-                  "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
-                  "membrane (fast stand-in)")
-      ->capture_default_str();
-  cmd->add_option("--spin-us", args->spin_us,
-                  "Busy-wait this long before each deadline instead of sleeping: the servo thread keeps "
-                  "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
-                  "one CPU; 50 frees it at the price of late ticks under load), us")
-      ->capture_default_str();
-  cmd->add_option("--collision", args->collision, "Collision test: robust or paper")->capture_default_str();
-  cmd->add_option("--force", args->force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
-  cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
-      ->capture_default_str();
-  cmd->add_option("--vtk", args->vtk,
-                  "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
-  cmd->add_option("--vtk-rate", args->vtk_rate,
-                  "Volume steps per session second at most (0: every refresh), Hz")
-      ->capture_default_str();
+  add_options(*cmd, *args);
   cmd->callback([args] { run(*args); });
 });
 

@@ -7,6 +7,6 @@ beatsim_module(session
   PUBLIC_DEPS beatsim::haptic beatsim::fem beatsim::vision beatsim::mesh Threads::Threads)
 if(BEATSIM_WITH_VTK)
   beatsim_module(session_view
-    SOURCES view_frame.cpp volume_output.cpp live_view.cpp
+    SOURCES view_frame.cpp volume_output.cpp live_view.cpp replay.cpp
     PUBLIC_DEPS beatsim::session beatsim::render)
 endif()
