@@ -5,6 +5,7 @@
 
 #include "apps/command.hpp"
 #include "apps/session/devices.hpp"
+#include "apps/session/runner.hpp"
 #include "apps/session/session.hpp"
 #include "apps/session/stages.hpp"
 #include "haptic/modes.hpp"

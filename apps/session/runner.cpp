@@ -377,4 +377,13 @@ SessionSummary SessionRunner::wait() {
   return s.summary;
 }
 
+SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& cfg,
+                           std::ostream* progress, FrameSource* frames) {
+  if (!(cfg.duration > 0 && cfg.duration <= 24 * 3600))
+    throw std::invalid_argument("--duration " + std::to_string(cfg.duration) + ": must lie in (0, 86400] s");
+  SessionRunner runner(device, model, cfg, frames, progress);
+  runner.start();
+  return runner.wait();
+}
+
 }  // namespace beatsim::session

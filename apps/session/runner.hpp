@@ -95,4 +95,10 @@ class SessionRunner {
   bool started_ = false;
 };
 
+// Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to
+// `progress` when not null. Throws std::invalid_argument for bad rates or durations, std::runtime_error when
+// the log cannot be written.
+SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& config,
+                           std::ostream* progress, FrameSource* frames = nullptr);
+
 }  // namespace beatsim::session

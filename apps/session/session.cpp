@@ -5,18 +5,7 @@
 #include <ostream>
 #include <stdexcept>
 
-#include "apps/session/runner.hpp"
-
 namespace beatsim::session {
-
-SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& cfg,
-                           std::ostream* progress, FrameSource* frames) {
-  if (!(cfg.duration > 0 && cfg.duration <= 24 * 3600))
-    throw std::invalid_argument("--duration " + std::to_string(cfg.duration) + ": must lie in (0, 86400] s");
-  SessionRunner runner(device, model, cfg, frames, progress);
-  runner.start();
-  return runner.wait();
-}
 
 void print_summary(const SessionSummary& s, double fem_rate, std::ostream& out, std::ostream& err) {
   const auto& t = s.timing;

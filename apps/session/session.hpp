@@ -6,8 +6,8 @@
 //
 // The vision stage is a FrameSource (apps/session/frame_source.hpp): a real tracker
 // (apps/session/vision_stage.hpp), or the stamped stand-in when the model stage moves its boundary by a
-// scripted motion. The threads themselves live in SessionRunner (apps/session/runner.hpp); run_session is
-// start + wait.
+// scripted motion. The threads themselves live in SessionRunner (apps/session/runner.hpp), with
+// run_session (start + wait) beside it. This file holds what a session is configured by and reports.
 #pragma once
 
 #include <cstdint>
@@ -69,12 +69,6 @@ struct SessionSummary {
   std::string collision_start, force_start, collision_end, force_end;
   std::uint64_t mode_switches = 0;
 };
-
-// Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to
-// `progress` when not null. Throws std::invalid_argument for bad rates or durations, std::runtime_error when
-// the log cannot be written.
-SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& config,
-                           std::ostream* progress, FrameSource* frames = nullptr);
 
 // The summary's figures as `beatsim session` prints them: refresh and tracking times and frame
 // counts, then the servo's ticks, to out; a warning when refreshes outran the FEM period, to err.
