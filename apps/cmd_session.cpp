@@ -29,17 +29,13 @@ struct SessionArgs {
   std::string model = "fem";
   std::string collision = "robust";
   std::string force = "fem";
-  int contact_nodes = 6;
   // 0.7 ms of each 1 ms period: this kernel is PREEMPT_NONE, so another process inside a system
   // call on the servo CPU delays a sleeping SCHED_FIFO thread's wake-up by up to ms; spinning keeps
   // the CPU (measured under build load: 99.9 % on time at 700 us against 98.6 % at 50 us) while
   // staying below the kernel's 95 % real-time budget.
   double spin_us = 700;
   std::string vision = "twin";
-  std::string left, right, stereo_video, rig;
-  int twin_frames = 25;
-  double beat_amplitude = 1.5;
-  int supersample = 2;
+  session::SessionStageOptions stage;  // contact nodes, recorded frames, rig, twin (vision/model: above)
   bool no_pin = false;
   bool no_probe = false;
   std::string vtk;       // volume output directory
@@ -54,17 +50,9 @@ double press_height(const mesh::Scene& scene) {
 }
 
 session::SessionStageOptions stage_options(const SessionArgs& args) {
-  session::SessionStageOptions so;
+  session::SessionStageOptions so = args.stage;
   so.vision = session::parse_vision(args.vision);
   so.model = session::parse_model(args.model);
-  so.contact_nodes = args.contact_nodes;
-  so.left = args.left;
-  so.right = args.right;
-  so.stereo_video = args.stereo_video;
-  so.rig = args.rig;
-  so.twin_frames = args.twin_frames;
-  so.beat_amplitude = args.beat_amplitude;
-  so.supersample = args.supersample;
   return so;
 }
 
@@ -144,15 +132,16 @@ void add_options(CLI::App& cmd, SessionArgs& args) {
                "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
   cmd.add_option("--vision", args.vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
       ->capture_default_str();
-  cmd.add_option("--left", args.left, "Recorded left images: printf pattern, glob or video");
-  cmd.add_option("--right", args.right, "Recorded right images, the same way");
-  cmd.add_option("--stereo-video", args.stereo_video, "One side-by-side stereo video (left | right)");
-  cmd.add_option("--rig", args.rig, "Rig file (default: the scene's rig)");
-  cmd.add_option("--twin-frames", args.twin_frames, "Twin: frames per beat (beat = camera rate / frames)")
+  cmd.add_option("--left", args.stage.left, "Recorded left images: printf pattern, glob or video");
+  cmd.add_option("--right", args.stage.right, "Recorded right images, the same way");
+  cmd.add_option("--stereo-video", args.stage.stereo_video, "One side-by-side stereo video (left | right)");
+  cmd.add_option("--rig", args.stage.rig, "Rig file (default: the scene's rig)");
+  cmd.add_option("--twin-frames", args.stage.twin_frames,
+                 "Twin: frames per beat (beat = camera rate / frames)")
       ->capture_default_str();
-  cmd.add_option("--beat-amplitude", args.beat_amplitude, "Twin: peak bulge of the membrane, mm")
+  cmd.add_option("--beat-amplitude", args.stage.beat_amplitude, "Twin: peak bulge of the membrane, mm")
       ->capture_default_str();
-  cmd.add_option("--supersample", args.supersample, "Twin: anti-aliasing samples per pixel side")
+  cmd.add_option("--supersample", args.stage.supersample, "Twin: anti-aliasing samples per pixel side")
       ->capture_default_str();
   cmd.add_option("--model", args.model,
                  "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
@@ -165,7 +154,7 @@ void add_options(CLI::App& cmd, SessionArgs& args) {
       ->capture_default_str();
   cmd.add_option("--collision", args.collision, "Collision test: robust or paper")->capture_default_str();
   cmd.add_option("--force", args.force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
-  cmd.add_option("--contact-nodes", args.contact_nodes, "Nodes of the local model, 1..12")
+  cmd.add_option("--contact-nodes", args.stage.contact_nodes, "Nodes of the local model, 1..12")
       ->capture_default_str();
   cmd.add_option("--vtk", args.vtk,
                  "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");

@@ -25,13 +25,9 @@ struct ViewArgs {
   SceneArgs scene;
   std::string device;  // empty: interactive on screen, phantom-sim off screen
   std::string vision = "twin";
-  bool offscreen = false;
-  std::string screenshot, frames, record, summary, vtk;
+  session::LiveViewOptions live;  // offscreen, screenshot, frames, record, fps, duration, time, ...
+  std::string summary, vtk;
   double vtk_rate = 10;  // Hz of session time, 0: every FEM refresh
-  double duration = 4.0;
-  double fps = 30.0;
-  double time = -1;
-  double safe_limit = 1.5;
   int contact_nodes = 6;
   bool no_realtime = false;
   // Servo spin before each deadline. 50 us, not session's 700, by the figures on the 104 820-tet
@@ -39,16 +35,15 @@ struct ViewArgs {
   // 6 / 18 at 700 us (no real gain), frame ms p99 39 / 35 against 63 / 67: the viewer thread and
   // llvmpipe are not pinned and run on the servo's CPU about half the time (ps -L psr samples).
   double spin_us = 50;
-  int width = 1024, height = 768;
 };
 
 void check(const ViewArgs& a) {
-  if (!(a.fps > 0 && a.fps <= 30))
+  if (!(a.live.fps > 0 && a.live.fps <= 30))
     throw std::invalid_argument("--fps must lie in (0, 30] (frames per second)");
-  if (!(a.duration > 0 && a.duration <= 3600))
+  if (!(a.live.duration > 0 && a.live.duration <= 3600))
     throw std::invalid_argument("--duration must lie in (0, 3600] s");
-  if (!(a.safe_limit > 0)) throw std::invalid_argument("--safe-limit must be > 0 N");
-  if (!a.offscreen && (!a.screenshot.empty() || !a.frames.empty()))
+  if (!(a.live.safe_limit > 0)) throw std::invalid_argument("--safe-limit must be > 0 N");
+  if (!a.live.offscreen && (!a.live.screenshot.empty() || !a.live.frames.empty()))
     throw std::invalid_argument("--screenshot and --frames need --offscreen");
 }
 
@@ -62,27 +57,13 @@ double top_under_centre(const mesh::TetMesh& mesh) {
   return top_z;
 }
 
-session::LiveViewOptions live_options(const ViewArgs& a) {
-  session::LiveViewOptions o;
-  o.offscreen = a.offscreen;
-  o.screenshot = a.screenshot;
-  o.frames = a.frames;
-  o.record = a.record;
-  o.fps = a.fps;
-  o.duration = a.duration;
-  o.time = a.time;
-  o.safe_limit = a.safe_limit;
-  o.width = a.width;
-  o.height = a.height;
-  return o;
-}
-
 void run(const ViewArgs& a) {
   const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
   check(a);
-  const std::string device_name = a.device.empty() ? (a.offscreen ? "phantom-sim" : "interactive") : a.device;
+  const std::string device_name =
+      a.device.empty() ? (a.live.offscreen ? "phantom-sim" : "interactive") : a.device;
   const session::DeviceChoice choice = session::parse_device(device_name, true);
-  if (a.offscreen && choice.kind == session::DeviceKind::interactive)
+  if (a.live.offscreen && choice.kind == session::DeviceKind::interactive)
     throw std::invalid_argument("--device interactive needs a window (drop --offscreen)");
   session::SessionStageOptions so;
   if (a.vision != "twin" && a.vision != "scripted")
@@ -98,19 +79,20 @@ void run(const ViewArgs& a) {
   const double top_z = top_under_centre(mesh);
   std::cerr << "view: " << scene.name << ", " << mesh.tet_count() << " tets, " << mesh.node_count()
             << " nodes\n";
-  const session::SessionDevice device = session::make_device(choice, scene.rates.haptic, a.duration, top_z);
+  const session::SessionDevice device =
+      session::make_device(choice, scene.rates.haptic, a.live.duration, top_z);
   // Off screen for --duration; on screen (duration 0) until q.
   session::SessionConfig cfg =
-      session::session_config(scene, a.offscreen ? a.duration : 0, !a.no_realtime, a.spin_us);
+      session::session_config(scene, a.live.offscreen ? a.live.duration : 0, !a.no_realtime, a.spin_us);
   const std::map<std::string, std::string> meta{{"scene", scene.name},
-                                                {"safe_force_N", std::to_string(a.safe_limit)},
+                                                {"safe_force_N", std::to_string(a.live.safe_limit)},
                                                 {"device", device_name},
                                                 {"model", stages.model->name()},
                                                 {"force_model", "FEM (Norton local model, 1 kHz)"}};
   // Off screen, a recording's samples are the servo loop's own 1 kHz per-tick log.
-  if (a.offscreen && !a.record.empty()) {
-    fs::create_directories(a.record);
-    cfg.log = fs::path(a.record) / "session.csv";
+  if (a.live.offscreen && !a.live.record.empty()) {
+    fs::create_directories(a.live.record);
+    cfg.log = fs::path(a.live.record) / "session.csv";
   }
   session::SessionRunner runner(*device.device, *stages.model, cfg, stages.frames.get(), &std::cerr);
   if (device.input) device.input->set_pose(Eigen::Vector3d(0, 0, top_z + 10));
@@ -118,12 +100,12 @@ void run(const ViewArgs& a) {
   const bool membrane = scene.kind == mesh::SceneKind::membrane;
   const double beat_radius =
       membrane ? scene.membrane.radius : std::min(scene.heart.length, scene.heart.width) / 2;
-  session::LiveView view(runner, mesh, scene, live_options(a), device.input, top_z, beat_radius);
+  session::LiveView view(runner, mesh, scene, a.live, device.input, top_z, beat_radius);
   std::cerr << "view: " << device.device->name() << " on " << stages.model->name()
             << "; vision: " << (stages.frames ? stages.frames->name() : std::string("none (scripted beat)"))
             << "; surface " << view.frame().rest.vertices.rows() << " vertices, "
             << view.frame().rest.triangles.rows() << " triangles\n";
-  if (a.offscreen)
+  if (a.live.offscreen)
     view.run_offscreen(meta, device_name);
   else
     view.run_interactive(meta);
@@ -169,28 +151,29 @@ const Command command(60, [](CLI::App& root) {
                   "twin: the digital twin's beating tissue, tracked (dots / SSD), drives the FEM; scripted: "
                   "the membrane's clamp moved by a scripted beat, no vision (fast start)")
       ->capture_default_str();
-  cmd->add_flag("--offscreen", args->offscreen, "Render without a window (a device drives the stylus)");
-  cmd->add_option("--screenshot", args->screenshot, "PNG of the frame at --time (off screen)");
-  cmd->add_option("--frames", args->frames, "Directory for a PNG sequence frame_000000.png ... (off screen)");
-  cmd->add_option("--record", args->record, "Session directory to record (see beatsim replay/report)");
+  cmd->add_flag("--offscreen", args->live.offscreen, "Render without a window (a device drives the stylus)");
+  cmd->add_option("--screenshot", args->live.screenshot, "PNG of the frame at --time (off screen)");
+  cmd->add_option("--frames", args->live.frames,
+                  "Directory for a PNG sequence frame_000000.png ... (off screen)");
+  cmd->add_option("--record", args->live.record, "Session directory to record (see beatsim replay/report)");
   cmd->add_option("--summary", args->summary, "JSON of the frame times and session rates");
   cmd->add_option("--vtk", args->vtk,
                   "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
   cmd->add_option("--vtk-rate", args->vtk_rate,
                   "Volume steps per session second at most (0: every refresh), Hz")
       ->capture_default_str();
-  cmd->add_option("--duration", args->duration, "Off-screen session length, s")->capture_default_str();
-  cmd->add_option("--fps", args->fps, "Viewer frames per second, at most 30")->capture_default_str();
-  cmd->add_option("--time", args->time, "Session time of the --screenshot, s (default: mid session)");
-  cmd->add_option("--safe-limit", args->safe_limit, "Safe force on tissue, N (warning above)")
+  cmd->add_option("--duration", args->live.duration, "Off-screen session length, s")->capture_default_str();
+  cmd->add_option("--fps", args->live.fps, "Viewer frames per second, at most 30")->capture_default_str();
+  cmd->add_option("--time", args->live.time, "Session time of the --screenshot, s (default: mid session)");
+  cmd->add_option("--safe-limit", args->live.safe_limit, "Safe force on tissue, N (warning above)")
       ->capture_default_str();
   cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the haptic local model, 1..12")
       ->capture_default_str();
   cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
   cmd->add_option("--spin-us", args->spin_us, "Servo loop: spin this long before each deadline, us (< 1000)")
       ->capture_default_str();
-  cmd->add_option("--width", args->width, "Window width, pixels")->capture_default_str();
-  cmd->add_option("--height", args->height, "Window height, pixels")->capture_default_str();
+  cmd->add_option("--width", args->live.width, "Window width, pixels")->capture_default_str();
+  cmd->add_option("--height", args->live.height, "Window height, pixels")->capture_default_str();
   cmd->callback([args] { run(*args); });
 });
 
