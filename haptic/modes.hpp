@@ -1,5 +1,5 @@
 // haptic/modes.hpp
-// The two run-time switches of the servo loop (issue 6's `c` and `f` keys, `beatsim session
+// The two run-time switches of the servo loop (the viewer's `c` and `f` keys, `beatsim session
 // --collision --force`): which collision test finds the contact, and which force law renders it.
 // Both are read by the loop once per tick from an atomic (HapticPipeline::set_collision).
 #pragma once

@@ -1,7 +1,7 @@
 // render/preview_mesh.hpp
 // A structured stand-in tetrahedral mesh of a scene's geometry (membrane disc or heart-patch dome),
-// so the viewer, the benchmark and the tests have a mesh before mesh::make_mesh (TetGen, branch
-// mesh) is merged. Not a replacement for it: no dots, rim or indenter node sets, no quality bound.
+// for the viewer's benchmark and tests that need a mesh without TetGen (mesh::make_mesh). Not a
+// replacement for it: no dots, rim or indenter node sets, no quality bound.
 #pragma once
 
 #include "mesh/scene.hpp"
