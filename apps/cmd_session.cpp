@@ -4,12 +4,15 @@
 #include <memory>
 
 #include "apps/command.hpp"
-#include "apps/session_stage.hpp"
-#include "apps/volume_output.hpp"
-#include "haptic/scripted_device.hpp"
-#include "haptic/session.hpp"
-#include "haptic/simulated_phantom.hpp"
+#include "apps/session/devices.hpp"
+#include "apps/session/runner.hpp"
+#include "apps/session/session.hpp"
+#include "apps/session/stages.hpp"
+#include "haptic/modes.hpp"
 #include "mesh/scene.hpp"
+#ifdef BEATSIM_WITH_VTK
+#include "apps/session/volume_output.hpp"
+#endif
 
 namespace beatsim::app {
 namespace {
@@ -26,77 +29,40 @@ struct SessionArgs {
   std::string model = "fem";
   std::string collision = "robust";
   std::string force = "fem";
-  int contact_nodes = 6;
   // 0.7 ms of each 1 ms period: this kernel is PREEMPT_NONE, so another process inside a system
   // call on the servo CPU delays a sleeping SCHED_FIFO thread's wake-up by up to ms; spinning keeps
   // the CPU (measured under build load: 99.9 % on time at 700 us against 98.6 % at 50 us) while
   // staying below the kernel's 95 % real-time budget.
   double spin_us = 700;
   std::string vision = "twin";
-  std::string left, right, stereo_video, rig;
-  int twin_frames = 25;
-  double beat_amplitude = 1.5;
-  int supersample = 2;
+  session::SessionStageOptions stage;  // contact nodes, recorded frames, rig, twin (vision/model: above)
   bool no_pin = false;
   bool no_probe = false;
   std::string vtk;       // volume output directory
   double vtk_rate = 10;  // Hz of session time, 0: every FEM refresh
 };
 
-void run(const SessionArgs& args) {
-  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  if (scene.kind == mesh::SceneKind::heart_patch && args.vision != "twin")  // before the device is built
-    throw std::invalid_argument("--vision '" + args.vision +
-                                "': the heart patch runs on the twin's beating heart (--vision twin) only");
-  const haptic::CollisionMode collision = haptic::parse_collision(args.collision);  // before any meshing
-  const haptic::ForceSource force = haptic::parse_force_source(args.force);
-  if (force == haptic::ForceSource::roark && args.vision == "scripted" && args.model == "synthetic")
-    throw std::invalid_argument("--force roark: the synthetic model has no Roark plate (use --model fem)");
-  const double period = 1 / scene.rates.haptic;
-  std::unique_ptr<haptic::Device> device;
-  if (args.device == "phantom-sim") {
-    // On the heart patch the hand presses the dome near its top (z = dome height at rest).
-    const double z0 =
-        scene.kind == mesh::SceneKind::heart_patch
-            ? scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
-                                              9.0 / (0.25 * scene.heart.width * scene.heart.width)))
-            : 0.0;
-    device = std::make_unique<haptic::SimulatedPhantom>(haptic::press_cycle(4, 3, z0), period);
-  } else if (args.device.rfind("scripted:", 0) == 0) {
-    const std::string file = args.device.substr(9);
-    device = std::make_unique<haptic::ScriptedDevice>(
-        haptic::load_trajectory_csv(file), period, haptic::phantom_premium_15a_limits(),
-        static_cast<std::size_t>(args.duration * scene.rates.haptic) + 16);
-  } else {
-    throw std::invalid_argument("--device '" + args.device + "': expected phantom-sim or scripted:FILE");
-  }
-  SessionStageOptions so;
-  so.vision = args.vision;
-  so.model = args.model;
-  so.contact_nodes = args.contact_nodes;
-  so.left = args.left;
-  so.right = args.right;
-  so.stereo_video = args.stereo_video;
-  so.rig = args.rig;
-  so.twin_frames = args.twin_frames;
-  so.beat_amplitude = args.beat_amplitude;
-  so.supersample = args.supersample;
-  SessionStages stages = make_session_stages(scene, so, &std::cerr);
-  std::unique_ptr<haptic::ModelStage>& stage = stages.model;
-  std::unique_ptr<haptic::FrameSource>& frames = stages.frames;
-  haptic::ModelStage& model = *stage;
-#ifdef BEATSIM_WITH_VTK
-  std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
-  if (!args.vtk.empty()) volume = attach_volume_recorder(model, args.vtk, args.vtk_rate);
-#else
-  if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
-#endif
-  haptic::SessionConfig cfg = session_config(scene, args.duration, !args.no_realtime, args.spin_us);
+// The heart patch's simulated hand presses the dome near its top (z = dome height at rest there).
+double press_height(const mesh::Scene& scene) {
+  if (scene.kind != mesh::SceneKind::heart_patch) return 0.0;
+  return scene.heart.dome_height * (1 - (16.0 / (0.25 * scene.heart.length * scene.heart.length) +
+                                         9.0 / (0.25 * scene.heart.width * scene.heart.width)));
+}
+
+session::SessionStageOptions stage_options(const SessionArgs& args) {
+  session::SessionStageOptions so = args.stage;
+  so.vision = session::parse_vision(args.vision);
+  so.model = session::parse_model(args.model);
+  return so;
+}
+
+session::SessionConfig config_of(const SessionArgs& args, const mesh::Scene& scene) {
+  session::SessionConfig cfg = session::session_config(scene, args.duration, !args.no_realtime, args.spin_us);
   cfg.pin_cpus = !args.no_pin;
   cfg.stall_probe = !args.no_probe;
   cfg.pipeline.render.coupling_stiffness = args.coupling;
-  cfg.pipeline.collision = collision;
-  cfg.pipeline.force_source = force;
+  cfg.pipeline.collision = haptic::parse_collision(args.collision);
+  cfg.pipeline.force_source = haptic::parse_force_source(args.force);
   cfg.log = args.log;
   if (!args.dropout.empty()) {
     const auto colon = args.dropout.find(':');
@@ -107,14 +73,37 @@ void run(const SessionArgs& args) {
     if (!(cfg.dropout_length > 0))
       throw std::invalid_argument("--vision-dropout '" + args.dropout + "': LENGTH must be > 0");
   }
-  std::cerr << "session: " << device->name() << ", model: " << model.name() << "; vision: "
-            << (frames ? frames->name() : "scripted motion (no tracking): the clamp moves by a scripted beat")
+  return cfg;
+}
+
+void run(const SessionArgs& args) {
+  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
+  // Every mode is parsed and checked before the device is built or anything is meshed.
+  const session::SessionStageOptions so = stage_options(args);
+  session::check_stage_options(scene, so);
+  const session::SessionConfig cfg = config_of(args, scene);
+  if (cfg.pipeline.force_source == haptic::ForceSource::roark && so.vision == session::VisionKind::scripted &&
+      so.model == session::ModelKind::synthetic)
+    throw std::invalid_argument("--force roark: the synthetic model has no Roark plate (use --model fem)");
+  const session::SessionDevice device = session::make_device(
+      session::parse_device(args.device, false), scene.rates.haptic, args.duration, press_height(scene));
+  session::SessionStages stages = session::make_session_stages(scene, so, &std::cerr);
+#ifdef BEATSIM_WITH_VTK
+  std::unique_ptr<render::VolumeRecorder> volume;  // closed before the stage goes
+  if (!args.vtk.empty()) volume = session::attach_volume_recorder(stages, args.vtk, args.vtk_rate);
+#else
+  if (!args.vtk.empty()) throw std::invalid_argument("--vtk " + args.vtk + ": beatsim was built without VTK");
+#endif
+  std::cerr << "session: " << device.device->name() << ", model: " << stages.model->name() << "; vision: "
+            << (stages.frames ? stages.frames->name()
+                              : "scripted motion (no tracking): the clamp moves by a scripted beat")
             << ", " << cfg.camera_rate << " Hz; collision " << args.collision << ", force "
-            << (cfg.pipeline.force_source == haptic::ForceSource::roark ? roark_plate_of(scene).label
+            << (cfg.pipeline.force_source == haptic::ForceSource::roark ? session::roark_plate_of(scene).label
                                                                         : std::string("fem (local model)"))
             << "\n";
-  const haptic::SessionSummary s = haptic::run_session(*device, model, cfg, &std::cerr, frames.get());
-  if (!args.summary.empty()) haptic::write_summary_json(s, args.summary);
+  const session::SessionSummary s =
+      session::run_session(*device.device, *stages.model, cfg, &std::cerr, stages.frames.get());
+  if (!args.summary.empty()) session::write_summary_json(s, args.summary);
 #ifdef BEATSIM_WITH_VTK
   if (volume) {
     volume->close();
@@ -122,23 +111,56 @@ void run(const SessionArgs& args) {
               << volume->dropped() << " dropped: writer behind)\n";
   }
 #endif
-  const auto& t = s.timing;
-  std::cout << "model refresh " << s.solve_ms_mean << " ms mean, " << s.solve_ms_max << " ms max; tracking "
-            << s.track_ms_mean << " ms mean, " << s.track_ms_max << " ms max; " << s.frames << " frames ("
-            << s.frames_invalid << " flagged, " << s.frames_skipped << " skipped), " << s.models_rejected
-            << " models rejected\n";
-  if (s.solve_ms_mean > 1e3 / cfg.fem_rate)
-    std::cerr << "session: warning: model refreshes took " << s.solve_ms_mean
-              << " ms on average, longer than the " << 1e3 / cfg.fem_rate
-              << " ms FEM period; coarsen the mesh (--set mesh.edge_length=6) or use "
-              << "fewer --contact-nodes; the watchdog holds the force at zero while the model is older than "
-                 "200 ms\n";
-  std::cout << "ticks_total " << t.ticks_total << ", ticks_late " << t.ticks_late << " ("
-            << 100 * t.within_fraction << " % within +-0.2 ms), ticks_missed " << t.ticks_missed
-            << ", compute p50 " << t.compute_us_p50 << " us, p99.9 " << t.compute_us_p999 << " us, force max "
-            << t.force_max_N << " N, " << s.solves << " solves (" << s.solve_ms_mean << " ms mean), "
-            << t.scheduling << ", servo on " << s.servo_cpu << "\n";
-  if (t.ticks_late > 0 || t.ticks_missed > 0) std::cout << "late/missed: " << s.missed_reason << "\n";
+  session::print_summary(s, cfg.fem_rate, std::cout, std::cerr);
+}
+
+void add_options(CLI::App& cmd, SessionArgs& args) {
+  add_scene_options(cmd, args.scene);
+  cmd.add_option("--device", args.device, "phantom-sim or scripted:FILE")->capture_default_str();
+  cmd.add_option("--duration", args.duration, "Session length, s")->capture_default_str();
+  cmd.add_option("--log", args.log, "Per-tick CSV output file");
+  cmd.add_option("--summary", args.summary, "Timing summary JSON output file");
+  cmd.add_option("--coupling", args.coupling,
+                 "Virtual coupling stiffness, N/mm (clamped to the device's stable stiffness)")
+      ->capture_default_str();
+  cmd.add_option("--vision-dropout", args.dropout,
+                 "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
+                 "watchdog; the last good model stays in force)");
+  cmd.add_flag("--no-realtime", args.no_realtime, "Do not ask for SCHED_FIFO");
+  cmd.add_flag("--no-pin", args.no_pin, "Do not pin the servo thread to its own CPU");
+  cmd.add_flag("--no-stall-probe", args.no_probe,
+               "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
+  cmd.add_option("--vision", args.vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
+      ->capture_default_str();
+  cmd.add_option("--left", args.stage.left, "Recorded left images: printf pattern, glob or video");
+  cmd.add_option("--right", args.stage.right, "Recorded right images, the same way");
+  cmd.add_option("--stereo-video", args.stage.stereo_video, "One side-by-side stereo video (left | right)");
+  cmd.add_option("--rig", args.stage.rig, "Rig file (default: the scene's rig)");
+  cmd.add_option("--twin-frames", args.stage.twin_frames,
+                 "Twin: frames per beat (beat = camera rate / frames)")
+      ->capture_default_str();
+  cmd.add_option("--beat-amplitude", args.stage.beat_amplitude, "Twin: peak bulge of the membrane, mm")
+      ->capture_default_str();
+  cmd.add_option("--supersample", args.stage.supersample, "Twin: anti-aliasing samples per pixel side")
+      ->capture_default_str();
+  cmd.add_option("--model", args.model,
+                 "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
+                 "membrane (fast stand-in)")
+      ->capture_default_str();
+  cmd.add_option("--spin-us", args.spin_us,
+                 "Busy-wait this long before each deadline instead of sleeping: the servo thread keeps "
+                 "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
+                 "one CPU; 50 frees it at the price of late ticks under load), us")
+      ->capture_default_str();
+  cmd.add_option("--collision", args.collision, "Collision test: robust or paper")->capture_default_str();
+  cmd.add_option("--force", args.force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
+  cmd.add_option("--contact-nodes", args.stage.contact_nodes, "Nodes of the local model, 1..12")
+      ->capture_default_str();
+  cmd.add_option("--vtk", args.vtk,
+                 "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
+  cmd.add_option("--vtk-rate", args.vtk_rate,
+                 "Volume steps per session second at most (0: every refresh), Hz")
+      ->capture_default_str();
 }
 
 const Command command(60, [](CLI::App& root) {
@@ -173,54 +195,10 @@ const Command command(60, [](CLI::App& root) {
       "Example: beatsim session --scene membrane --device phantom-sim --duration 60 --log ticks.csv "
       "--summary summary.json --vtk out/volume\n"
 #ifdef BEATSIM_WITH_VTK
-          + std::string(volume_output_help())
+          + std::string(session::volume_output_help())
 #endif
   );
-  add_scene_options(*cmd, args->scene);
-  cmd->add_option("--device", args->device, "phantom-sim or scripted:FILE")->capture_default_str();
-  cmd->add_option("--duration", args->duration, "Session length, s")->capture_default_str();
-  cmd->add_option("--log", args->log, "Per-tick CSV output file");
-  cmd->add_option("--summary", args->summary, "Timing summary JSON output file");
-  cmd->add_option("--coupling", args->coupling,
-                  "Virtual coupling stiffness, N/mm (clamped to the device's stable stiffness)")
-      ->capture_default_str();
-  cmd->add_option("--vision-dropout", args->dropout,
-                  "START:LENGTH (s): flag tracked frames invalid over that window (exercises the "
-                  "watchdog; the last good model stays in force)");
-  cmd->add_flag("--no-realtime", args->no_realtime, "Do not ask for SCHED_FIFO");
-  cmd->add_flag("--no-pin", args->no_pin, "Do not pin the servo thread to its own CPU");
-  cmd->add_flag("--no-stall-probe", args->no_probe,
-                "Do not run the idle spinner that tells CPU stalls from the loop's own lateness");
-  cmd->add_option("--vision", args->vision, "twin, recorded (--left/--right or --stereo-video) or scripted")
-      ->capture_default_str();
-  cmd->add_option("--left", args->left, "Recorded left images: printf pattern, glob or video");
-  cmd->add_option("--right", args->right, "Recorded right images, the same way");
-  cmd->add_option("--stereo-video", args->stereo_video, "One side-by-side stereo video (left | right)");
-  cmd->add_option("--rig", args->rig, "Rig file (default: the scene's rig)");
-  cmd->add_option("--twin-frames", args->twin_frames, "Twin: frames per beat (beat = camera rate / frames)")
-      ->capture_default_str();
-  cmd->add_option("--beat-amplitude", args->beat_amplitude, "Twin: peak bulge of the membrane, mm")
-      ->capture_default_str();
-  cmd->add_option("--supersample", args->supersample, "Twin: anti-aliasing samples per pixel side")
-      ->capture_default_str();
-  cmd->add_option("--model", args->model,
-                  "fem: the scene's tet mesh and FemModel (fem/); synthetic: a Roark-scaled cotangent "
-                  "membrane (fast stand-in)")
-      ->capture_default_str();
-  cmd->add_option("--spin-us", args->spin_us,
-                  "Busy-wait this long before each deadline instead of sleeping: the servo thread keeps "
-                  "its CPU, so other processes' system calls cannot delay its wake-up (costs that much of "
-                  "one CPU; 50 frees it at the price of late ticks under load), us")
-      ->capture_default_str();
-  cmd->add_option("--collision", args->collision, "Collision test: robust or paper")->capture_default_str();
-  cmd->add_option("--force", args->force, "Force law: fem or roark (eq. 4.1)")->capture_default_str();
-  cmd->add_option("--contact-nodes", args->contact_nodes, "Nodes of the local model, 1..12")
-      ->capture_default_str();
-  cmd->add_option("--vtk", args->vtk,
-                  "Directory for the FEM volume series: volume.pvd (open in ParaView) + volume_%05d.vtu");
-  cmd->add_option("--vtk-rate", args->vtk_rate,
-                  "Volume steps per session second at most (0: every refresh), Hz")
-      ->capture_default_str();
+  add_options(*cmd, *args);
   cmd->callback([args] { run(*args); });
 });
 

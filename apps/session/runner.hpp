@@ -1,4 +1,4 @@
-// haptic/session_runner.hpp
+// apps/session/runner.hpp
 // A session in the background: start() launches the vision (camera rate), model (FEM rate), servo
 // (haptic rate) and logger threads; a viewer thread polls snapshot() at its own rate; stop() or the
 // end of the duration ends it and wait() returns the timing summary. The servo loop stays lock-free
@@ -6,10 +6,11 @@
 // logger thread (the newest tick, rates) through wait-free latest-value slots, never the loop's
 // own data.
 //
-// Thread placement (when config.pin_cpus and there are >= 2 CPUs): the servo thread alone on the
-// last CPU, vision/model/logger (and the caller's viewer, which should not be real time) on the
-// others; SCHED_FIFO when permitted (servo above the workers), timer slack 1 ns, a prefaulted stack
-// and mlockall. The summary states what was granted and what stalled the servo thread.
+// One worker type per thread (apps/session/workers.hpp). Thread placement (apps/session/platform.hpp;
+// when config.pin_cpus and there are >= 2 CPUs): the servo thread alone on the last CPU,
+// vision/model/logger (and the caller's viewer, which should not be real time) on the others;
+// SCHED_FIFO when permitted (servo above the workers), timer slack 1 ns, a prefaulted stack and
+// mlockall. The summary states what was granted and what stalled the servo thread.
 #pragma once
 
 #include <Eigen/Core>
@@ -21,9 +22,9 @@
 #include <thread>
 #include <vector>
 
-#include "haptic/session.hpp"
+#include "apps/session/session.hpp"
 
-namespace beatsim::haptic {
+namespace beatsim::session {
 
 // What a viewer shows, copied out of the session (the viewer side may allocate).
 struct SessionSnapshot {
@@ -47,8 +48,8 @@ struct SessionSnapshot {
   double model_age = 0;   // s, age of the model in force at that tick
   bool watchdog = false;  // the watchdog holds the force at (or ramps it to) zero
   // What the loop ran at that tick (it follows set_collision / set_force_source within a tick).
-  CollisionMode collision = CollisionMode::robust;
-  ForceSource force_source = ForceSource::fem;
+  haptic::CollisionMode collision = haptic::CollisionMode::robust;
+  haptic::ForceSource force_source = haptic::ForceSource::fem;
   // Measured rates over the last ~0.5 s.
   double vision_fps = 0, fem_hz = 0, haptic_hz = 0;
   double refresh_ms_last = 0;  // duration of the newest model refresh
@@ -61,8 +62,8 @@ class SessionRunner {
  public:
   // device, model and frames (null: the stamped stand-in) must outlive the runner. config.duration
   // 0 runs until stop(). progress (once a second, from the logger thread) may be null.
-  SessionRunner(Device& device, ModelStage& model, SessionConfig config, FrameSource* frames = nullptr,
-                std::ostream* progress = nullptr);
+  SessionRunner(haptic::Device& device, ModelStage& model, SessionConfig config,
+                FrameSource* frames = nullptr, std::ostream* progress = nullptr);
   ~SessionRunner();  // stops and joins
   SessionRunner(const SessionRunner&) = delete;
   SessionRunner& operator=(const SessionRunner&) = delete;
@@ -74,7 +75,7 @@ class SessionRunner {
   // Asks every thread to finish (the servo loop ends at its next tick). Non-blocking.
   void stop();
   // False once the servo loop has ended (duration reached or stop()).
-  bool running() const { return started_ && !loop_done_.load(std::memory_order_acquire); }
+  bool running() const;
   // Blocks until the servo loop ends, joins every thread, closes the device; returns the summary.
   // Throws what a worker thread threw (e.g. the frame source failed). Idempotent.
   SessionSummary wait();
@@ -82,8 +83,8 @@ class SessionRunner {
   // force cross-fades over PipelineConfig::switch_ramp_time). Before start() they set the initial
   // mode. Return false (and change nothing) when the model stage cannot serve the mode: fewer than
   // 3 paper nodes, or no Roark plate.
-  bool set_collision(CollisionMode mode);
-  bool set_force_source(ForceSource source);
+  bool set_collision(haptic::CollisionMode mode);
+  bool set_force_source(haptic::ForceSource source);
   // Non-blocking: copies the newest published state into out; false before start(). Call it from
   // one viewer thread only (it is the consumer side of two latest-value slots).
   bool snapshot(SessionSnapshot& out);
@@ -92,7 +93,12 @@ class SessionRunner {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   bool started_ = false;
-  std::atomic<bool> loop_done_{false};
 };
 
-}  // namespace beatsim::haptic
+// Runs a session with the stamped stand-in as vision when frames is null; progress (once a second) goes to
+// `progress` when not null. Throws std::invalid_argument for bad rates or durations, std::runtime_error when
+// the log cannot be written.
+SessionSummary run_session(haptic::Device& device, ModelStage& model, const SessionConfig& config,
+                           std::ostream* progress, FrameSource* frames = nullptr);
+
+}  // namespace beatsim::session
