@@ -12,12 +12,12 @@
 #include "fem/roark.hpp"
 #include "mesh/scene.hpp"
 #include "vision/rig.hpp"
-#include "vision/twin.hpp"
-#include "vision/twin_camera.hpp"
-#include "vision/twin_chessboard.hpp"
-#include "vision/twin_heart.hpp"
-#include "vision/twin_membrane.hpp"
-#include "vision/twin_rig.hpp"
+#include "vision/twin/camera.hpp"
+#include "vision/twin/chessboard.hpp"
+#include "vision/twin/heart.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace beatsim::app {
 namespace {

@@ -25,8 +25,8 @@
 #include "vision/rectify.hpp"
 #include "vision/rig.hpp"
 #include "vision/sequence.hpp"
-#include "vision/twin.hpp"
-#include "vision/twin_membrane.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::app::experiments {
 namespace {

@@ -46,7 +46,7 @@ function(beatsim_benchmark)
   beatsim_flags(${ARG_NAME})
 endfunction()
 
-foreach(dir mesh fem vision motion twin haptic render apps bench)
+foreach(dir mesh fem vision vision/twin motion haptic render apps bench)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     if(dir STREQUAL "render" AND NOT BEATSIM_WITH_VTK)
       continue()

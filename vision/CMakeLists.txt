@@ -4,3 +4,4 @@ file(GLOB BEATSIM_VISION_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/
 beatsim_module(vision
   SOURCES ${BEATSIM_VISION_SOURCES}
   PUBLIC_DEPS Eigen3::Eigen ${OpenCV_LIBS})
+add_subdirectory(twin)

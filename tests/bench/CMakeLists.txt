@@ -4,5 +4,5 @@ file(GLOB BEATSIM_BENCHES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_bench
 foreach(src ${BEATSIM_BENCHES})
   get_filename_component(name ${src} NAME_WE)
   beatsim_benchmark(NAME ${name} SOURCES ${src}
-    DEPS beatsim::mesh beatsim::fem beatsim::vision beatsim::haptic $<$<BOOL:${BEATSIM_WITH_VTK}>:beatsim::render>)
+    DEPS beatsim::mesh beatsim::fem beatsim::vision beatsim::twin beatsim::haptic $<$<BOOL:${BEATSIM_WITH_VTK}>:beatsim::render>)
 endforeach()

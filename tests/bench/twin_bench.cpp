@@ -4,10 +4,10 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "vision/twin.hpp"
-#include "vision/twin_heart.hpp"
-#include "vision/twin_membrane.hpp"
-#include "vision/twin_rig.hpp"
+#include "vision/twin/heart.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace {
 

@@ -9,6 +9,6 @@ beatsim_test(NAME haptic_runtime_tests LABEL unit
 # on the twin loop, a tracked session (meshes and renders: integration).
 beatsim_test(NAME haptic_fem_tests LABEL integration
   SOURCES fem_stage_test.cpp
-  DEPS beatsim::haptic beatsim::fem beatsim::mesh beatsim::vision)
+  DEPS beatsim::haptic beatsim::fem beatsim::mesh beatsim::vision beatsim::twin)
 beatsim_test(NAME haptic_cli_tests LABEL integration
   SOURCES session_cli_test.cpp)

@@ -22,7 +22,7 @@
 #include "haptic/session_runner.hpp"
 #include "mesh/make_mesh.hpp"
 #include "vision/rig.hpp"
-#include "vision/twin_heart.hpp"
+#include "vision/twin/heart.hpp"
 
 namespace beatsim::haptic {
 namespace {

@@ -1,4 +1,4 @@
-#include "vision/twin_camera.hpp"
+#include "vision/twin/camera.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

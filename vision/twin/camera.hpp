@@ -1,4 +1,4 @@
-// vision/twin_camera.hpp
+// vision/twin/camera.hpp
 // OpenCV's camera model as plain functions, for the digital twin's exact ground truth: the
 // forward projection (what cv::projectPoints computes) and its inverse, a pixel's viewing ray.
 // Pixel centres are at integer coordinates (OpenCV convention).

@@ -1,4 +1,4 @@
-#include "vision/twin_chessboard.hpp"
+#include "vision/twin/chessboard.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "vision/twin_camera.hpp"
+#include "vision/twin/camera.hpp"
 
 namespace beatsim::vision {
 namespace {

@@ -1,4 +1,4 @@
-// vision/twin_chessboard.hpp
+// vision/twin/chessboard.hpp
 // A printed chessboard for the digital twin's calibration sequences, and a generator of board
 // poses that keep the whole board inside both views (the true poses are the ground truth).
 // Board frame: inner corner (i, j) at (i square, j square, 0), i along the columns; the board
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "vision/twin.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::vision {
 

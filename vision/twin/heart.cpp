@@ -1,4 +1,4 @@
-#include "vision/twin_heart.hpp"
+#include "vision/twin/heart.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,4 +1,4 @@
-// vision/twin_heart.hpp
+// vision/twin/heart.hpp
 // The textured foam heart patch for the digital twin (paper 5.2): the cap of an ellipsoid,
 // z = h (1 - (x/A)^2 - (y/B)^2) over the ellipse of semi-axes A = length/2, B = width/2, with a
 // procedural foam texture crossed by vessel-like dark curves (detail for SSD tracking), moved
@@ -12,7 +12,7 @@
 #include <memory>
 #include <opencv2/core.hpp>
 
-#include "vision/twin.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/twin_membrane.hpp"
+#include "vision/twin/membrane.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// vision/twin_membrane.hpp
+// vision/twin/membrane.hpp
 // The dotted membrane for the digital twin: a light rubber disc of radius a at z = 0, deformed by
 // a displacement field given as a callable, with dark dots painted in material coordinates (so
 // they stretch and move with the rubber), inside a dark clamping ring on a grey background.
@@ -9,7 +9,7 @@
 #include <functional>
 #include <vector>
 
-#include "vision/twin.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::vision {
 

@@ -1,4 +1,4 @@
-#include "vision/twin.hpp"
+#include "vision/twin/renderer.hpp"
 
 #include <Eigen/Dense>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "vision/twin_camera.hpp"
+#include "vision/twin/camera.hpp"
 
 namespace beatsim::vision {
 namespace {

@@ -1,12 +1,12 @@
-// vision/twin.hpp
+// vision/twin/renderer.hpp
 // The digital twin's renderer: stereo image pairs of a scene surface with exact ground truth,
-// by ray casting through the distorted pinhole model (vision/twin_camera.hpp). For every
+// by ray casting through the distorted pinhole model (vision/twin/camera.hpp). For every
 // sub-pixel sample the pixel is undistorted to a ray, the ray meets the surface (a parametric
 // height field, solved by a few Newton steps warm-started from the neighbouring sample), and the
 // material point is shaded (albedo times Lambert). Samples are averaged (anti-aliasing), then
 // lighting changes, optical blur and sensor noise are applied and the image quantised to 8 bits.
 //
-// Scenes (vision/twin_membrane.hpp, twin_chessboard.hpp, twin_heart.hpp) are plain values: vision
+// Scenes (vision/twin/membrane.hpp, chessboard.hpp, heart.hpp) are plain values: the twin
 // knows no mesh or fem, so deformations come in as callables.
 #pragma once
 

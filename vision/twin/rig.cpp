@@ -1,4 +1,4 @@
-#include "vision/twin_rig.hpp"
+#include "vision/twin/rig.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "vision/twin_camera.hpp"
+#include "vision/twin/camera.hpp"
 
 namespace beatsim::vision {
 namespace {

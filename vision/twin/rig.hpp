@@ -1,4 +1,4 @@
-// vision/twin_rig.hpp
+// vision/twin/rig.hpp
 // The digital twin's stereo rig, derived from a physical description (lens, sensor, placement)
 // rather than typed-in matrices: `beatsim twin rig` writes assets/rigs/default.yaml from it.
 #pragma once

@@ -1,7 +1,18 @@
 beatsim_test(NAME twin_unit_tests LABEL unit
-  SOURCES twin_camera_test.cpp twin_render_test.cpp
-  DEPS beatsim::vision)
-# The accuracy floors of issue 4 measured on the twin with vision's estimators, and the CLI.
+  SOURCES camera_test.cpp renderer_test.cpp
+  DEPS beatsim::twin)
+# The accuracy floors measured on the twin with vision's estimators, and the CLI.
 beatsim_test(NAME twin_integration_tests LABEL integration
-  SOURCES twin_floors_itest.cpp twin_cli_itest.cpp
-  DEPS beatsim::vision)
+  SOURCES floors_itest.cpp cli_itest.cpp
+  DEPS beatsim::twin beatsim::vision)
+
+# The twin includes no estimator and nothing of fem/ (vision/twin/CMakeLists.txt fails the build
+# if it does); the same check as a test, and on a fixture that breaks the rule, so it can fail.
+add_test(NAME twin_include_check
+  COMMAND "${CMAKE_COMMAND}" "-DDIR=${PROJECT_SOURCE_DIR}/vision/twin" "-DALLOW=${BEATSIM_TWIN_ALLOWED_INCLUDES}"
+          -P "${PROJECT_SOURCE_DIR}/cmake/CheckIncludes.cmake")
+add_test(NAME twin_include_check_fails
+  COMMAND "${CMAKE_COMMAND}" "-DDIR=${CMAKE_CURRENT_SOURCE_DIR}/forbidden" "-DALLOW=${BEATSIM_TWIN_ALLOWED_INCLUDES}"
+          -P "${PROJECT_SOURCE_DIR}/cmake/CheckIncludes.cmake")
+set_tests_properties(twin_include_check twin_include_check_fails PROPERTIES LABELS unit)
+set_tests_properties(twin_include_check_fails PROPERTIES WILL_FAIL TRUE)

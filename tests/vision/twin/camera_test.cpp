@@ -6,8 +6,8 @@
 #include <opencv2/core/eigen.hpp>
 #include <random>
 
-#include "vision/twin_camera.hpp"
-#include "vision/twin_rig.hpp"
+#include "vision/twin/camera.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {
 namespace {

@@ -10,18 +10,18 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/support/test_support.hpp"
-#include "tests/twin/twin_test_util.hpp"
+#include "tests/vision/twin/test_util.hpp"
 #include "vision/calibrate.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
 #include "vision/ssd_tracker.hpp"
 #include "vision/triangulate.hpp"
-#include "vision/twin.hpp"
-#include "vision/twin_camera.hpp"
-#include "vision/twin_chessboard.hpp"
-#include "vision/twin_heart.hpp"
-#include "vision/twin_membrane.hpp"
-#include "vision/twin_rig.hpp"
+#include "vision/twin/camera.hpp"
+#include "vision/twin/chessboard.hpp"
+#include "vision/twin/heart.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {
 namespace {

@@ -7,13 +7,13 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tests/twin/twin_test_util.hpp"
-#include "vision/twin.hpp"
-#include "vision/twin_camera.hpp"
-#include "vision/twin_chessboard.hpp"
-#include "vision/twin_heart.hpp"
-#include "vision/twin_membrane.hpp"
-#include "vision/twin_rig.hpp"
+#include "tests/vision/twin/test_util.hpp"
+#include "vision/twin/camera.hpp"
+#include "vision/twin/chessboard.hpp"
+#include "vision/twin/heart.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {
 namespace {
