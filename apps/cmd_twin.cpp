@@ -9,13 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "apps/command.hpp"
-#include "fem/roark.hpp"
 #include "mesh/scene.hpp"
 #include "vision/rig.hpp"
 #include "vision/twin/camera.hpp"
 #include "vision/twin/chessboard.hpp"
 #include "vision/twin/heart.hpp"
 #include "vision/twin/membrane.hpp"
+#include "vision/twin/plate.hpp"
 #include "vision/twin/renderer.hpp"
 #include "vision/twin/rig.hpp"
 
@@ -103,38 +103,18 @@ void progress(const char* what, int done, int total) {
   if (done == total) std::cerr << "\n";
 }
 
-// The reference field of the membrane: a clamped thin (Kirchhoff) plate under a point load
-// (Roark, the paper's eq. 4.2), pushed away from the cameras, W chosen so the load point sinks by
-// `depth`. With in_plane, the top face also slides by (t/2) grad w (Kirchhoff kinematics: normals
-// stay normal), which the 3-D FEM sees and a pure out-of-plane field would not.
-vision::DisplacementField roark_field(const mesh::Scene& scene, double depth, Eigen::Vector2d q,
-                                      bool in_plane) {
-  const fem::Plate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
-                         scene.membrane.thickness};
-  if (!(q.norm() < plate.radius))
-    throw std::invalid_argument("--load: the load point must lie inside the disc");
-  if (depth == 0) return {};
-  const double W = fem::roark_force_from_deflection(depth, q.norm(), plate);
-  return [plate, W, q, in_plane](double x, double y) {
-    const auto w = [&](double u, double v) {
-      return fem::roark_deflection(W, q, Eigen::Vector2d(u, v), plate);
-    };
-    Eigen::Vector3d d(0, 0, -w(x, y));
-    constexpr double h = 1e-4;
-    if (in_plane && std::hypot(x, y) + h < plate.radius) {
-      d.x() = plate.thickness / 2 * (w(x + h, y) - w(x - h, y)) / (2 * h);
-      d.y() = plate.thickness / 2 * (w(x, y + h) - w(x, y - h)) / (2 * h);
-    }
-    return d;
-  };
-}
-
 void run_membrane(const TwinArgs& a) {
   const mesh::Scene scene = mesh::load_scene(a.scene.scene, a.scene.overrides);
   if (scene.kind != mesh::SceneKind::membrane)
     throw std::invalid_argument(scene.source.string() + ": twin membrane needs a membrane scene");
   if (a.load.size() != 2) throw std::invalid_argument("--load: expected X,Y in mm");
   const vision::StereoRig rig = load_rig(a, scene);
+  // The reference shape: the clamped thin plate under a point load (eq. 4.2), the twin's own.
+  const vision::ClampedPlate plate{scene.material.E, scene.material.nu, scene.membrane.radius,
+                                   scene.membrane.thickness};
+  const Eigen::Vector2d load(a.load[0], a.load[1]);
+  if (!(load.norm() < plate.radius))
+    throw std::invalid_argument("--load: the load point must lie inside the disc");
   const std::vector<double> depths = parse_range(a.deflection, "--deflection");
   const int repeats = a.frames == 0 ? 1 : a.frames;
   if (repeats < 1 || repeats > 1000) throw std::invalid_argument("--frames: must lie in 1..1000");
@@ -150,7 +130,7 @@ void run_membrane(const TwinArgs& a) {
       vision::TwinMembrane m;
       m.radius = scene.membrane.radius;
       m.dots = scene.membrane.dots;
-      m.displacement = roark_field(scene, depth, Eigen::Vector2d(a.load[0], a.load[1]), a.in_plane);
+      m.displacement = vision::point_load_field(plate, depth, load, a.in_plane);
       const vision::MembraneSurface surface(m);
       const vision::Lighting light = frame_lighting(a.im, frame);
       write_pair(dir, frame, renderer.render(surface, a.im.seed * 100003 + frame, light, light));

@@ -1,6 +1,6 @@
 beatsim_test(NAME twin_unit_tests LABEL unit
-  SOURCES camera_test.cpp renderer_test.cpp
-  DEPS beatsim::twin)
+  SOURCES camera_test.cpp renderer_test.cpp plate_test.cpp
+  DEPS beatsim::twin beatsim::fem)
 # The accuracy floors measured on the twin with vision's estimators, and the CLI.
 beatsim_test(NAME twin_integration_tests LABEL integration
   SOURCES floors_itest.cpp cli_itest.cpp
