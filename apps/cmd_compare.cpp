@@ -1,12 +1,6 @@
 // beatsim compare: the FEM-versus-Roark comparison study (CSV tables and summary.md).
-#include <iostream>
-
 #include "apps/command.hpp"
-#include "fem/compare.hpp"
-#include "mesh/scene.hpp"
-#ifdef BEATSIM_WITH_VTK
-#include "render/compare_charts.hpp"
-#endif
+#include "apps/experiments/experiments.hpp"
 
 namespace beatsim::app {
 namespace {
@@ -21,29 +15,16 @@ struct CompareArgs {
 };
 
 void run(const CompareArgs& args) {
-  const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
-  fem::CompareOptions o;
+  experiments::CompareOptions o;
+  o.scene = args.scene.scene;
+  o.overrides = args.scene.overrides;
   o.load_radii = parse_range(args.load_radii, "--load-radii");
   o.thicknesses = parse_range(args.thicknesses, "--thicknesses");
   o.tip_radii = parse_range(args.tip_radii, "--tip-radii");
   o.deflections = parse_range(args.deflection, "--deflection");
-  if (args.quick) {  // one thickness and tip, order 2 at refine 0 only: a smoke run for tests
-    o.thicknesses = {scene.membrane.thickness};
-    o.tip_radii = {scene.mesh.indenter_radius};
-    o.convergence_orders = {2};
-    o.convergence_refines = {0};
-  }
-  fem::run_compare(scene, o, args.output, [](int done, int total, const std::string& what) {
-    std::cerr << "compare: [" << done << "/" << total << "] " << what << "\n";
-  });
-  std::cerr << "compare: wrote " << args.output
-            << "/{force_deflection,stiffness,profiles,convergence}.csv, summary.md\n";
-#ifdef BEATSIM_WITH_VTK
-  if (args.charts)  // the plots of the tables (render/compare_charts.hpp)
-    std::cerr << "compare: wrote "
-              << render::write_compare_charts(args.output, render::read_compare_tables(args.output)).size()
-              << " charts (force_deflection_p*.png, convergence.png)\n";
-#endif
+  o.quick = args.quick;
+  o.charts = args.charts;
+  experiments::compare(o, args.output);
 }
 
 const Command command(41, [](CLI::App& root) {

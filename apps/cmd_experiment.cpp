@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "apps/command.hpp"
-#include "apps/experiments.hpp"
+#include "apps/experiments/experiments.hpp"
 
 namespace beatsim::app {
 namespace {

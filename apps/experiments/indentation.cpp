@@ -9,7 +9,7 @@
 #include <random>
 #include <sstream>
 
-#include "apps/experiments.hpp"
+#include "apps/experiments/experiments.hpp"
 #include "fem/force_estimator.hpp"
 #include "fem/model.hpp"
 #include "fem/roark.hpp"

@@ -3,7 +3,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "apps/experiments.hpp"
+#include "apps/experiments/experiments.hpp"
 
 namespace beatsim::app::experiments {
 

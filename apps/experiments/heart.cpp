@@ -7,7 +7,7 @@
 #include <memory>
 #include <sstream>
 
-#include "apps/experiments.hpp"
+#include "apps/experiments/experiments.hpp"
 #include "mesh/scene.hpp"
 #include "render/charts.hpp"
 #include "render/vtk_io.hpp"
