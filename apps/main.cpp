@@ -25,9 +25,10 @@ void add_scene_options(CLI::App& cmd, SceneArgs& args) {
                  "Scene YAML file, or a built-in scene: membrane (the paper's rubber disc), "
                  "heart_patch")
       ->capture_default_str();
-  cmd.add_option("--set", args.overrides,
-                 "Override a scene key, validated like the file; repeatable. "
-                 "Example: --set material.E=5 --set geometry.thickness=2");
+  cmd.add_option(
+      "--set", args.overrides,
+      "Override a scene key, validated like the file; repeatable ('beatsim scene --keys' lists "
+      "every key with its unit and range). Example: --set material.E=5 --set geometry.thickness=2");
 }
 
 std::vector<double> parse_range(const std::string& text, const std::string& option) {

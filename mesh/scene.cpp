@@ -2,7 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -144,35 +146,142 @@ void apply_override(YAML::Node& root, const std::string& assignment, const std::
   n[path.back()] = value;
 }
 
-void read_common(Reader& r, Scene& s) {
-  s.name = r.text("name");
-  s.material.E = r.positive("material.E");
-  s.material.nu = r.number("material.nu");
-  // Isotropic linear elasticity needs -1 < nu < 0.5 for a positive-definite stiffness.
-  if (!(s.material.nu > -1.0 && s.material.nu < 0.5))
-    r.fail("material.nu",
-           "must lie in (-1, 0.5) for a stable isotropic solid, got " + std::to_string(s.material.nu));
-  s.mesh.order = r.integer("mesh.order", 1, 2);
-  s.mesh.edge_length = r.positive("mesh.edge_length");
-  s.mesh.radius_edge_ratio = r.number("mesh.radius_edge_ratio");
-  // TetGen's Delaunay refinement terminates only for radius-edge bounds above ~1.1.
-  if (!(s.mesh.radius_edge_ratio >= 1.1 && s.mesh.radius_edge_ratio <= 10))
-    r.fail("mesh.radius_edge_ratio",
-           "must lie in [1.1, 10], got " + std::to_string(s.mesh.radius_edge_ratio));
-  s.mesh.refine = r.integer("mesh.refine", 0, 4);
-  s.mesh.indenter_radius = r.positive("mesh.indenter_radius");
-  s.rates.camera = r.positive("rates.camera");
-  s.rates.fem = r.positive("rates.fem");
-  s.rates.haptic = r.positive("rates.haptic");
+// The scene keys: one row each, read in this order (the kind's geometry, then the common keys)
+// by the validator below and listed by scene_keys() (`beatsim scene --keys`). Cross-key rules
+// run right after the row that completes them.
+enum class Check { text, positive, non_negative, open_range, closed_range, whole, dots };
+
+struct KeyRow {
+  const char* key;
+  const char* scenes;  // "all", "membrane" or "heart_patch"
+  const char* unit;
+  Check check;
+  double lo, hi;      // open_range, closed_range, whole
+  const char* why;    // appended to a range message
+  const char* about;  // for the listing
+  double (*get)(const Scene&) = nullptr;
+  void (*set)(Scene&, double) = nullptr;
+  void (*after)(Reader&, const Scene&) = nullptr;
+};
+
+#define BEATSIM_FIELD(expr)                                   \
+  [](const Scene& s) { return static_cast<double>(s.expr); }, \
+      [](Scene& s, double v) { s.expr = static_cast<decltype(s.expr)>(v); }
+
+void membrane_thickness_rule(Reader& r, const Scene& s) {
+  if (s.membrane.thickness >= s.membrane.radius)
+    r.fail("geometry.thickness", "must be smaller than geometry.radius for a membrane");
 }
 
-void read_membrane(Reader& r, Scene& s) {
+void heart_thickness_rule(Reader& r, const Scene& s) {
+  const HeartPatchGeometry& g = s.heart;
+  if (g.thickness >= 0.5 * std::min(g.length, g.width))
+    r.fail("geometry.thickness", "must be smaller than half the patch's width");
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<KeyRow>& key_table() {
+  static const std::vector<KeyRow> rows{
+      {"kind", "all", "", Check::text, 0, 0, "", "membrane or heart_patch: what is simulated"},
+      {"geometry.radius", "membrane", "mm", Check::positive, 0, kInf, "", "a, radius of the clamped disc",
+       BEATSIM_FIELD(membrane.radius)},
+      {"geometry.thickness", "membrane", "mm", Check::positive, 0, kInf, "",
+       "t, smaller than geometry.radius", BEATSIM_FIELD(membrane.thickness), membrane_thickness_rule},
+      {"geometry.rim_nodes", "membrane", "", Check::whole, 3, 1024, "",
+       "fixed rim nodes of the paper's 47-node surface", BEATSIM_FIELD(membrane.rim_nodes)},
+      {"geometry.dots.pitch_x", "membrane", "mm", Check::positive, 0, kInf, "",
+       "horizontal dot spacing (grid points strictly inside the disc; ignored with geometry.dots.points)",
+       BEATSIM_FIELD(membrane.dot_pitch_x)},
+      {"geometry.dots.pitch_y", "membrane", "mm", Check::positive, 0, kInf, "", "vertical dot spacing",
+       BEATSIM_FIELD(membrane.dot_pitch_y)},
+      {"geometry.dots.points", "membrane", "mm", Check::dots, 0, 0, "",
+       "list of [x, y] dot centres inside the disc, in dot-id order, given in place of pitch_x and pitch_y"},
+      {"geometry.length", "heart_patch", "mm", Check::positive, 0, kInf, "", "extent along x",
+       BEATSIM_FIELD(heart.length)},
+      {"geometry.width", "heart_patch", "mm", Check::positive, 0, kInf, "", "extent along y",
+       BEATSIM_FIELD(heart.width)},
+      {"geometry.thickness", "heart_patch", "mm", Check::positive, 0, kInf, "",
+       "slab thickness, smaller than half of min(length, width)", BEATSIM_FIELD(heart.thickness)},
+      {"geometry.dome_height", "heart_patch", "mm", Check::non_negative, 0, kInf, "",
+       "rise of the top surface at the centre", BEATSIM_FIELD(heart.dome_height)},
+      {"geometry.tracked_spacing", "heart_patch", "mm", Check::positive, 0, kInf, "",
+       "grid spacing of the tracked surface points", BEATSIM_FIELD(heart.tracked_spacing),
+       heart_thickness_rule},
+      {"name", "all", "", Check::text, 0, 0, "", "the scene's name"},
+      {"material.E", "all", "MPa", Check::positive, 0, kInf, "", "Young's modulus",
+       BEATSIM_FIELD(material.E)},
+      {"material.nu", "all", "", Check::open_range, -1, 0.5, " for a stable isotropic solid",
+       "Poisson's ratio", BEATSIM_FIELD(material.nu)},
+      {"mesh.order", "all", "", Check::whole, 1, 2, "", "1: 4-node, 2: 10-node tetrahedra",
+       BEATSIM_FIELD(mesh.order)},
+      {"mesh.edge_length", "all", "mm", Check::positive, 0, kInf, "",
+       "target edge length on the tracked surface", BEATSIM_FIELD(mesh.edge_length)},
+      {"mesh.radius_edge_ratio", "all", "", Check::closed_range, 1.1, 10, "",
+       "TetGen quality bound (-q); refinement terminates only above about 1.1",
+       BEATSIM_FIELD(mesh.radius_edge_ratio)},
+      {"mesh.refine", "all", "", Check::whole, 0, 4, "", "each level halves mesh.edge_length",
+       BEATSIM_FIELD(mesh.refine)},
+      {"mesh.indenter_radius", "all", "mm", Check::positive, 0, kInf, "", "radius of the tip patch",
+       BEATSIM_FIELD(mesh.indenter_radius)},
+      {"rates.camera", "all", "Hz", Check::positive, 0, kInf, "", "vision rate (paper: 30, at least 20)",
+       BEATSIM_FIELD(rates.camera)},
+      {"rates.fem", "all", "Hz", Check::positive, 0, kInf, "", "full FEM solve rate",
+       BEATSIM_FIELD(rates.fem)},
+      {"rates.haptic", "all", "Hz", Check::positive, 0, kInf, "",
+       "force loop rate (paper: 1000, at least 500)", BEATSIM_FIELD(rates.haptic)},
+      {"rig", "all", "", Check::text, 0, 0, "", "stereo rig file (OpenCV YAML), relative to the scene file"},
+  };
+  return rows;
+}
+
+#undef BEATSIM_FIELD
+
+bool for_kind(const KeyRow& row, const std::string& kind) {
+  return std::string(row.scenes) == "all" || row.scenes == kind;
+}
+
+std::string fmt_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+double read_number(Reader& r, const KeyRow& row) {
+  const std::string key = row.key;
+  switch (row.check) {
+    case Check::positive:
+      return r.positive(key);
+    case Check::whole:
+      return r.integer(key, static_cast<int>(row.lo), static_cast<int>(row.hi));
+    case Check::non_negative: {
+      const double v = r.number(key);
+      if (v < 0) r.fail(key, "must not be negative");
+      return v;
+    }
+    case Check::open_range: {
+      const double v = r.number(key);
+      if (!(v > row.lo && v < row.hi))
+        r.fail(key, "must lie in (" + fmt_number(row.lo) + ", " + fmt_number(row.hi) + ")" + row.why +
+                        ", got " + std::to_string(v));
+      return v;
+    }
+    case Check::closed_range: {
+      const double v = r.number(key);
+      if (!(v >= row.lo && v <= row.hi))
+        r.fail(key, "must lie in [" + fmt_number(row.lo) + ", " + fmt_number(row.hi) + "]" + row.why +
+                        ", got " + std::to_string(v));
+      return v;
+    }
+    default:
+      throw std::logic_error("scene key table: " + key + " is not a number");
+  }
+}
+
+// geometry.dots: the explicit list when given, else the grid of the pitches; every dot inside the
+// disc and none twice.
+void read_dots(Reader& r, Scene& s) {
   MembraneGeometry& g = s.membrane;
-  g.radius = r.positive("geometry.radius");
-  g.thickness = r.positive("geometry.thickness");
-  if (g.thickness >= g.radius)
-    r.fail("geometry.thickness", "must be smaller than geometry.radius for a membrane");
-  g.rim_nodes = r.integer("geometry.rim_nodes", 3, 1024);
   if (r.has("geometry.dots.points")) {
     YAML::Node pts = r.require("geometry.dots.points");
     if (!pts.IsSequence() || pts.size() == 0)
@@ -186,8 +295,9 @@ void read_membrane(Reader& r, Scene& s) {
       g.dots.emplace_back(x, y);
     }
   } else {
-    g.dot_pitch_x = r.positive("geometry.dots.pitch_x");
-    g.dot_pitch_y = r.positive("geometry.dots.pitch_y");
+    for (const char* pitch : {"geometry.dots.pitch_x", "geometry.dots.pitch_y"})
+      for (const KeyRow& row : key_table())
+        if (std::string(row.key) == pitch) row.set(s, read_number(r, row));
     g.dots = dot_grid(g.radius, g.dot_pitch_x, g.dot_pitch_y);
   }
   for (size_t i = 0; i < g.dots.size(); ++i) {
@@ -202,16 +312,40 @@ void read_membrane(Reader& r, Scene& s) {
   if (g.dots.empty()) r.fail("geometry.dots", "no dot lies inside the disc");
 }
 
-void read_heart(Reader& r, Scene& s) {
-  HeartPatchGeometry& g = s.heart;
-  g.length = r.positive("geometry.length");
-  g.width = r.positive("geometry.width");
-  g.thickness = r.positive("geometry.thickness");
-  g.dome_height = r.number("geometry.dome_height");
-  if (g.dome_height < 0) r.fail("geometry.dome_height", "must not be negative");
-  g.tracked_spacing = r.positive("geometry.tracked_spacing");
-  if (g.thickness >= 0.5 * std::min(g.length, g.width))
-    r.fail("geometry.thickness", "must be smaller than half the patch's width");
+// Reads every row of the kind in table order (kind and rig are read by load_scene).
+void read_rows(Reader& r, Scene& s, const std::string& kind) {
+  for (const KeyRow& row : key_table()) {
+    const std::string key = row.key;
+    if (!for_kind(row, kind) || key == "kind" || key == "rig") continue;
+    if (key == "geometry.dots.pitch_x" || key == "geometry.dots.pitch_y") continue;  // read_dots
+    if (row.check == Check::dots)
+      read_dots(r, s);
+    else if (key == "name")
+      s.name = r.text(key);
+    else
+      row.set(s, read_number(r, row));
+    if (row.after) row.after(r, s);
+  }
+}
+
+std::string allowed_text(const KeyRow& row) {
+  switch (row.check) {
+    case Check::positive:
+      return "> 0";
+    case Check::non_negative:
+      return ">= 0";
+    case Check::open_range:
+      return "(" + fmt_number(row.lo) + ", " + fmt_number(row.hi) + ")";
+    case Check::closed_range:
+      return "[" + fmt_number(row.lo) + ", " + fmt_number(row.hi) + "]";
+    case Check::whole:
+      return "whole number " + fmt_number(row.lo) + ".." + fmt_number(row.hi);
+    case Check::dots:
+      return "list of [x, y] inside the disc";
+    case Check::text:
+      break;
+  }
+  return std::string(row.key) == "kind" ? "membrane | heart_patch" : "text";
 }
 
 }  // namespace
@@ -252,21 +386,49 @@ Scene load_scene(const std::string& file_or_name, const std::vector<std::string>
   Scene s;
   s.source = std::filesystem::absolute(file);
   const std::string kind = r.text("kind");
-  if (kind == "membrane") {
+  if (kind == "membrane")
     s.kind = SceneKind::membrane;
-    read_membrane(r, s);
-  } else if (kind == "heart_patch") {
+  else if (kind == "heart_patch")
     s.kind = SceneKind::heart_patch;
-    read_heart(r, s);
-  } else {
+  else
     r.fail("kind", "expected 'membrane' or 'heart_patch', got '" + kind + "'");
-  }
-  read_common(r, s);
+  read_rows(r, s, kind);
   const std::string rig = r.text("rig");
   s.rig = std::filesystem::absolute(file).parent_path() / rig;
   if (std::filesystem::path(rig).is_absolute()) s.rig = rig;
   r.reject_unknown();
   return s;
+}
+
+std::vector<SceneKey> scene_keys() {
+  const std::vector<std::pair<std::string, Scene>> built_in{{"membrane", load_scene("membrane")},
+                                                            {"heart_patch", load_scene("heart_patch")}};
+  std::vector<SceneKey> keys;
+  for (const KeyRow& row : key_table()) {
+    SceneKey k{row.key, row.scenes, row.unit, "", allowed_text(row), row.about};
+    // The built-in scenes' values: what a --set overrides (a scene file must give every key).
+    std::string first;
+    for (const auto& [kind, scene] : built_in) {
+      if (!for_kind(row, kind)) continue;
+      std::string v;
+      if (row.get)
+        v = fmt_number(row.get(scene));
+      else if (k.key == "name" || k.key == "kind")
+        v = kind;
+      else if (k.key == "rig")
+        v = "../rigs/default.yaml";
+      else
+        v = "(none: the grid)";
+      if (k.default_value.empty()) {
+        first = v;
+        k.default_value = v;
+      } else if (v != first || k.key == "name" || k.key == "kind") {
+        k.default_value = first + " (heart_patch: " + v + ")";
+      }
+    }
+    keys.push_back(k);
+  }
+  return keys;
 }
 
 }  // namespace beatsim::mesh

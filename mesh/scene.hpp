@@ -80,6 +80,18 @@ struct Scene {
 // Throws SceneError naming file, key and problem.
 Scene load_scene(const std::string& file_or_name, const std::vector<std::string>& overrides = {});
 
+// One scene key as `beatsim scene --keys` lists it, from the table the validator of load_scene
+// reads by: every key a scene file must (or, for geometry.dots.points, may) give.
+struct SceneKey {
+  std::string key;            // "material.E"
+  std::string scenes;         // "all", "membrane" or "heart_patch"
+  std::string unit;           // "MPa"; empty: dimensionless or text
+  std::string default_value;  // the built-in scene's value
+  std::string allowed;        // "> 0", "(-1, 0.5)", "whole number 1..2", ...
+  std::string about;
+};
+std::vector<SceneKey> scene_keys();
+
 // Directory of the built-in assets (scenes, rigs), fixed at build time.
 std::filesystem::path assets_dir();
 

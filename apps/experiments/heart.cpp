@@ -337,113 +337,144 @@ Result trajectory(const Options& o) {
   return r;
 }
 
+namespace {
+
+// The beating experiment's timing: frames at the camera rate, the predictor's warm-up, and the
+// occlusion (an instrument over the target).
+struct BeatPlan {
+  double fps;
+  int frames;
+  double warmup, occlude_from, occlude_to;
+};
+
+BeatPlan beat_plan(const Options& o, const mesh::Scene& scene, bool recorded) {
+  const double fps = recorded ? o.fps : scene.rates.camera;
+  const double seconds = o.quick ? 8.0 : 20.0;
+  const double occlude_from = o.quick ? 6.0 : 14.0;
+  return {fps, static_cast<int>(seconds * fps), o.quick ? 4.0 : 10.0, occlude_from, occlude_from + 0.5};
+}
+
+// The patch's motion: the synthetic pulsatile heart, or a recorded surface motion moved rigidly.
+std::function<vision::HeartState(double)> beat_motion(const Options& o, const vision::HeartPatchShape& shape,
+                                                      std::string& text) {
+  if (o.motion == "synthetic") {
+    const vision::BeatingMotion beat;
+    text = "a pulsatile beating heart (" + std::to_string(beat.heart_rate) +
+           " Hz with harmonics, respiration " + std::to_string(beat.respiration_rate) +
+           " Hz, bulging and drifting)";
+    return [beat, shape](double t) { return beat.state(shape, t); };
+  }
+  const auto path = recorded_motion(o.motion);
+  text = "recorded heart-surface motion '" + o.motion + "' (UESTC, assumed 25 fps) as a rigid motion";
+  return [path](double t) {
+    vision::HeartState s;
+    s.t = path(t);
+    return s;
+  };
+}
+
+// Stabilised frame: the robot follows the prediction made from tracks one camera frame old.
+Eigen::MatrixX3d predicted_one_frame_ahead(const Track& tr, int frames, double fps) {
+  Eigen::MatrixX3d predicted(frames, 3);
+  vision::MotionPredictor p;
+  size_t k = 0;
+  for (int i = 0; i < frames; ++i) {
+    for (; k < tr.time.size() && tr.time[k] <= tr.time[static_cast<size_t>(i)] - 1.0 / fps + 1e-12; ++k)
+      if (tr.valid[k]) p.observe(tr.time[k], tr.tracked.row(static_cast<Eigen::Index>(k)).transpose());
+    predicted.row(i) = p.predict(tr.time[static_cast<size_t>(i)]).transpose();
+  }
+  return predicted;
+}
+
+void add_beating_metrics(const vision::StabilisationReport& st, double err, int valid, int frames,
+                         std::map<std::string, double>& m) {
+  m["beating.rms_mm"] = err;
+  m["beating.residual_ratio"] = st.ratio;
+  m["beating.raw_motion_rms_mm"] = st.raw_rms_mm;
+  m["beating.residual_rms_mm"] = st.residual_rms_mm;
+  m["beating.occluded_residual_rms_mm"] = st.occluded_rms_mm;
+  m["beating.heart_hz"] = st.heart_hz;
+  m["beating.respiration_hz"] = st.respiration_hz;
+  m["beating.valid_fraction"] = valid / static_cast<double>(frames);
+}
+
+// Paper Fig. 11 (tracked against true) and the residual in the stabilised frame after warm-up.
+void write_beating_charts(const std::filesystem::path& dir, const Track& tr,
+                          const Eigen::MatrixX3d& predicted, const BeatPlan& plan, int frames, bool recorded,
+                          std::ostream& md, Result& r) {
+  constexpr const char* kName = "beating";
+  const auto files =
+      render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid,
+                                      recorded ? "no truth (recorded frames)" : "true (twin)");
+  for (const auto& f : files) {
+    md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
+    r.files.push_back(f);
+  }
+  std::vector<render::Series> residual(1);
+  residual[0].name = "|true - predicted| (mm)";
+  for (int i = 0; i < frames; ++i)
+    if (tr.time[static_cast<size_t>(i)] >= plan.warmup) {
+      residual[0].x.push_back(tr.time[static_cast<size_t>(i)]);
+      residual[0].y.push_back((predicted.row(i) - tr.truth.row(i)).norm());
+    }
+  const auto png = dir / "stabilised_residual.png";
+  render::write_xy_chart(png, {"Residual motion in the stabilised frame", "time (s)", "residual (mm)"},
+                         residual);
+  md << "![residual](" << kName << "/" << png.filename().string() << ")\n";
+  r.files.push_back(png);
+}
+
+}  // namespace
+
 Result beating(const Options& o) {
   constexpr const char* kName = "beating";
   const HeartSetup h(o, kName);
   const auto& [scene, shape, rig, rectifier_ptr, texture, dir] = h;
-  const vision::Rectifier& rectifier = *rectifier_ptr;
   const bool recorded = !o.left.empty() || !o.stereo_video.empty();
-  const double fps = recorded ? o.fps : scene.rates.camera;
-  const double seconds = o.quick ? 8.0 : 20.0;
-  int frames = static_cast<int>(seconds * fps);
-  double warmup = o.quick ? 4.0 : 10.0;
-  const double occlude_from = o.quick ? 6.0 : 14.0, occlude_to = occlude_from + 0.5;
-
-  std::function<vision::HeartState(double)> state_at;
+  BeatPlan plan = beat_plan(o, scene, recorded);
   std::string motion_text;
-  if (o.motion == "synthetic") {
-    const vision::BeatingMotion beat;
-    state_at = [beat, shape](double t) { return beat.state(shape, t); };
-    motion_text = "a pulsatile beating heart (" + std::to_string(beat.heart_rate) +
-                  " Hz with harmonics, respiration " + std::to_string(beat.respiration_rate) +
-                  " Hz, bulging and drifting)";
-  } else {
-    const auto path = recorded_motion(o.motion);
-    state_at = [path](double t) {
-      vision::HeartState s;
-      s.t = path(t);
-      return s;
-    };
-    motion_text =
-        "recorded heart-surface motion '" + o.motion + "' (UESTC, assumed 25 fps) as a rigid motion";
-  }
-  progress(kName, std::to_string(frames) + " frames at " + std::to_string(fps) + " fps of " + motion_text);
+  const auto state_at = beat_motion(o, shape, motion_text);
+  progress(kName,
+           std::to_string(plan.frames) + " frames at " + std::to_string(plan.fps) + " fps of " + motion_text);
 
   // The live predictor, fed with every valid track, re-seeds the tracker after the occlusion.
   vision::MotionPredictor live;
-  const Track tr = recorded ? follow_recorded(kName, o, rig, rectifier)
-                            : follow(
-                                  kName, rig, rectifier, o, texture, state_at, frames, fps, occlude_from,
-                                  occlude_to, [&](double t) { return live.predict(t); },
-                                  [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
+  const Track tr = recorded
+                       ? follow_recorded(kName, o, rig, *rectifier_ptr)
+                       : follow(
+                             kName, rig, *rectifier_ptr, o, texture, state_at, plan.frames, plan.fps,
+                             plan.occlude_from, plan.occlude_to, [&](double t) { return live.predict(t); },
+                             [&](double t, const Eigen::Vector3d& p) { live.observe(t, p); });
   if (recorded) {  // no truth: tracking error is unknown; prediction is scored against the tracks
-    frames = static_cast<int>(tr.time.size());
-    warmup = std::min(warmup, 0.5 * tr.time.back());
-    motion_text = "recorded frames (" + std::to_string(frames) + ")";
+    plan.frames = static_cast<int>(tr.time.size());
+    plan.warmup = std::min(plan.warmup, 0.5 * tr.time.back());
+    motion_text = "recorded frames (" + std::to_string(plan.frames) + ")";
   }
-
+  const int frames = plan.frames;
   const int valid = static_cast<int>(std::count(tr.valid.begin(), tr.valid.end(), 1));
   const double err = recorded ? kNaN : tracking_rms(tr);
-  // Stabilised frame: the robot follows the prediction made from tracks one camera frame old.
   std::vector<bool> seen(tr.valid.begin(), tr.valid.end());
   const vision::StabilisationReport st =
-      vision::evaluate_stabilisation(tr.time, tr.tracked, seen, tr.truth, 1.0 / fps, warmup);
-  Eigen::MatrixX3d predicted(frames, 3);
-  {
-    vision::MotionPredictor p;
-    size_t k = 0;
-    for (int i = 0; i < frames; ++i) {
-      for (; k < tr.time.size() && tr.time[k] <= tr.time[static_cast<size_t>(i)] - 1.0 / fps + 1e-12; ++k)
-        if (tr.valid[k]) p.observe(tr.time[k], tr.tracked.row(static_cast<Eigen::Index>(k)).transpose());
-      predicted.row(i) = p.predict(tr.time[static_cast<size_t>(i)]).transpose();
-    }
-  }
+      vision::evaluate_stabilisation(tr.time, tr.tracked, seen, tr.truth, 1.0 / plan.fps, plan.warmup);
+  const Eigen::MatrixX3d predicted = predicted_one_frame_ahead(tr, frames, plan.fps);
   Result r;
-  r.metrics["beating.rms_mm"] = err;
-  r.metrics["beating.residual_ratio"] = st.ratio;
-  r.metrics["beating.raw_motion_rms_mm"] = st.raw_rms_mm;
-  r.metrics["beating.residual_rms_mm"] = st.residual_rms_mm;
-  r.metrics["beating.occluded_residual_rms_mm"] = st.occluded_rms_mm;
-  r.metrics["beating.heart_hz"] = st.heart_hz;
-  r.metrics["beating.respiration_hz"] = st.respiration_hz;
-  r.metrics["beating.valid_fraction"] = valid / static_cast<double>(frames);
+  add_beating_metrics(st, err, valid, frames, r.metrics);
   write_track_csv(dir / "beating.csv", tr, &predicted);
   r.files.push_back(dir / "beating.csv");
   r.files.push_back(write_track_pvd(dir, "beating", tr));
   std::ostringstream md;
   md << "## Beating heart (paper Fig. 11) and motion prediction\n\n"
-     << "The patch moves with " << motion_text << "; " << frames << " frames at " << fps
-     << " fps; an instrument hides the target from " << occlude_from << " s to " << occlude_to
+     << "The patch moves with " << motion_text << "; " << frames << " frames at " << plan.fps
+     << " fps; an instrument hides the target from " << plan.occlude_from << " s to " << plan.occlude_to
      << " s and the tracker is re-seeded from the prediction.\n\n"
      << "- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frames << " frames valid)\n"
      << "- motion of the target: " << st.raw_rms_mm
      << " mm RMS; residual in the stabilised frame (prediction "
-     << "one frame ahead, after " << warmup << " s): " << st.residual_rms_mm << " mm RMS, " << st.ratio
+     << "one frame ahead, after " << plan.warmup << " s): " << st.residual_rms_mm << " mm RMS, " << st.ratio
      << "x smaller\n- over the occlusion the prediction is off by " << st.occluded_rms_mm << " mm RMS ("
      << st.occluded << " frames)\n- estimated heart rate " << st.heart_hz << " Hz, respiration "
      << st.respiration_hz << " Hz\n";
-  if (o.charts) {
-    const auto files =
-        render::write_trajectory_charts(dir / "figure11", tr.time, tr.tracked, tr.truth, tr.valid,
-                                        recorded ? "no truth (recorded frames)" : "true (twin)");
-    for (const auto& f : files) {
-      md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
-      r.files.push_back(f);
-    }
-    std::vector<render::Series> residual(1);
-    residual[0].name = "|true - predicted| (mm)";
-    std::vector<render::Series> raw(1);
-    for (int i = 0; i < frames; ++i)
-      if (tr.time[static_cast<size_t>(i)] >= warmup) {
-        residual[0].x.push_back(tr.time[static_cast<size_t>(i)]);
-        residual[0].y.push_back((predicted.row(i) - tr.truth.row(i)).norm());
-      }
-    const auto png = dir / "stabilised_residual.png";
-    render::write_xy_chart(png, {"Residual motion in the stabilised frame", "time (s)", "residual (mm)"},
-                           residual);
-    md << "![residual](" << kName << "/" << png.filename().string() << ")\n";
-    r.files.push_back(png);
-  }
+  if (o.charts) write_beating_charts(dir, tr, predicted, plan, frames, recorded, md, r);
   md << "\nTable: `" << kName << "/beating.csv` (tracked, true and predicted positions); ParaView series: `"
      << kName << "/beating.pvd`.\n\n";
   r.report = md.str();
