@@ -12,6 +12,9 @@
 #include "mesh/quality.hpp"
 #include "mesh/scene.hpp"
 #include "mesh/surface.hpp"
+#ifdef BEATSIM_WITH_VTK
+#include "render/vtk_io.hpp"
+#endif
 
 namespace beatsim::app {
 namespace {
@@ -40,6 +43,18 @@ Eigen::Vector2d parse_tip(const std::string& text) {
   }
 }
 
+// The volume mesh with its node sets, through the project's one .vtu writer (render/vtk_io.hpp).
+void write_volume(const mesh::TetMesh& m, const std::string& file) {
+#ifdef BEATSIM_WITH_VTK
+  render::VolumeFields sets;
+  sets.node_sets = true;
+  render::write_vtu(file, m, sets);
+#else
+  (void)m;
+  throw std::invalid_argument("-o " + file + ": .vtu output needs a build with VTK (BEATSIM_WITH_VTK)");
+#endif
+}
+
 void run(const MeshArgs& args) {
   const mesh::Scene scene = mesh::load_scene(args.scene.scene, args.scene.overrides);
   if (args.output.empty() && args.surface.empty() && args.paper_surface.empty() && args.tetgen.empty() &&
@@ -63,7 +78,7 @@ void run(const MeshArgs& args) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << " " << m.node_count() << " nodes, " << m.tet_count() << " tets in " << seconds << " s\n";
 
-  if (!args.output.empty()) mesh::write_vtu(m, args.output);
+  if (!args.output.empty()) write_volume(m, args.output);
   if (!args.tetgen.empty()) mesh::write_tetgen(m, args.tetgen);
   if (!args.surface.empty()) mesh::write_surface(mesh::boundary_surface(m), args.surface);
   if (!args.paper_surface.empty()) mesh::write_surface(mesh::paper_surface(m), args.paper_surface);

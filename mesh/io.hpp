@@ -1,6 +1,7 @@
 // mesh/io.hpp
-// Mesh files. Volume meshes: VTK XML UnstructuredGrid (.vtu, ASCII, written by hand so that mesh/
-// needs no VTK) and TetGen .node/.ele; surfaces: whatever OpenMesh writes (.obj, .ply, .off, .stl).
+// Mesh files: TetGen .node/.ele volume meshes; surfaces, whatever OpenMesh writes (.obj, .ply,
+// .off, .stl). The .vtu volume mesh (with node sets and fields) is render/vtk_io.hpp's, the
+// project's one VTK XML writer.
 #pragma once
 
 #include <filesystem>
@@ -9,16 +10,6 @@
 #include "mesh/tet_mesh.hpp"
 
 namespace beatsim::mesh {
-
-// Writes cells of VTK type 10 (VTK_TETRA) or 24 (VTK_QUADRATIC_TETRA). Each node set becomes an
-// Int32 point-data array "set:<name>" holding the node's index in the set, or -1 when absent,
-// so ordered sets ("dots", "tracked") survive a round trip; ParaView shows it with a threshold.
-// Throws std::runtime_error naming the file when it cannot be written.
-void write_vtu(const TetMesh& mesh, const std::filesystem::path& file);
-
-// Reads what write_vtu writes (ASCII, one piece, cell types 10 or 24 only, "set:" arrays become
-// node sets). Throws std::invalid_argument naming the file and the problem.
-TetMesh read_vtu(const std::filesystem::path& file);
 
 // Writes <base>.node and <base>.ele, zero-based (TetGen accepts either). Quadratic tets are
 // written with 10 nodes in this mesh's VTK_QUADRATIC_TETRA order. Node sets are not written.

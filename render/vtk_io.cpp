@@ -15,8 +15,10 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iomanip>
@@ -70,6 +72,19 @@ std::string attribute(const std::string& tag, const std::string& name) {
   return end == std::string::npos ? std::string{} : tag.substr(start, end - start);
 }
 
+// Each node set as an Int32 point array "set:<name>": the node's index in the set, -1 outside, so
+// ordered sets ("dots", "tracked") survive a round trip (read_vtu_mesh).
+void add_node_sets(vtkUnstructuredGrid* grid, const mesh::TetMesh& mesh) {
+  for (const auto& [name, ids] : mesh.node_sets) {
+    vtkNew<vtkIntArray> a;
+    a->SetName(("set:" + name).c_str());
+    a->SetNumberOfTuples(mesh.node_count());
+    a->Fill(-1);
+    for (std::size_t k = 0; k < ids.size(); ++k) a->SetValue(ids[k], static_cast<int>(k));
+    grid->GetPointData()->AddArray(a);
+  }
+}
+
 }  // namespace
 
 Eigen::VectorXd von_mises(const Eigen::MatrixXd& s) {
@@ -115,6 +130,7 @@ void write_vtu(const fs::path& file, const mesh::TetMesh& mesh, const VolumeFiel
   else if (fields.stress.size() > 0 && fields.stress.cols() == 6)
     attach(grid, {"von_mises", von_mises(fields.stress), fields.tensors_at}, file);
   for (const Field& f : fields.extra) attach(grid, f, file);
+  if (fields.node_sets) add_node_sets(grid, mesh);
   if (fields.displacement.size() > 0) grid->GetPointData()->SetActiveVectors("displacement");
   vtkNew<vtkXMLUnstructuredGridWriter> writer;
   writer->SetInputData(grid);
@@ -279,6 +295,50 @@ PolyFrame read_vtp(const fs::path& file, const std::string& point_array) {
     ++row;
   }
   return f;
+}
+
+mesh::TetMesh read_vtu_mesh(const fs::path& file) {
+  if (!fs::exists(file)) throw std::invalid_argument(file.string() + ": no such .vtu file");
+  vtkNew<vtkXMLUnstructuredGridReader> reader;
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkUnstructuredGrid* grid = reader->GetOutput();
+  if (reader->GetErrorCode() != 0 || grid == nullptr || grid->GetNumberOfPoints() == 0)
+    throw std::invalid_argument(file.string() + ": VTK could not read it as a .vtu volume mesh");
+  mesh::TetMesh m;
+  const vtkIdType n = grid->GetNumberOfPoints(), cells = grid->GetNumberOfCells();
+  m.nodes.resize(n, 3);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    grid->GetPoint(i, p);
+    m.nodes.row(i) << p[0], p[1], p[2];
+  }
+  const int type = cells > 0 ? grid->GetCellType(0) : VTK_TETRA;
+  if (type != VTK_TETRA && type != VTK_QUADRATIC_TETRA)
+    throw std::invalid_argument(file.string() + ": cells must be VTK_TETRA (10) or VTK_QUADRATIC_TETRA (24)");
+  const int cols = type == VTK_QUADRATIC_TETRA ? 10 : 4;
+  m.tets.resize(cells, cols);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < cells; ++c) {
+    if (grid->GetCellType(c) != type)
+      throw std::invalid_argument(file.string() + ": cell " + std::to_string(c) + " is of another type");
+    grid->GetCellPoints(c, ids);
+    for (int k = 0; k < cols; ++k) m.tets(c, k) = static_cast<int>(ids->GetId(k));
+  }
+  vtkPointData* pd = grid->GetPointData();
+  for (int a = 0; a < pd->GetNumberOfArrays(); ++a) {
+    const char* name = pd->GetArrayName(a);
+    if (name == nullptr || std::string(name).rfind("set:", 0) != 0) continue;
+    vtkDataArray* arr = pd->GetArray(a);
+    std::vector<std::pair<long, int>> members;  // (index in the set, node)
+    for (vtkIdType i = 0; i < n; ++i)
+      if (const auto k = static_cast<long>(arr->GetComponent(i, 0)); k >= 0)
+        members.emplace_back(k, static_cast<int>(i));
+    std::sort(members.begin(), members.end());
+    std::vector<int>& set = m.node_sets[std::string(name).substr(4)];
+    for (const auto& [k, node] : members) set.push_back(node);
+  }
+  return m;
 }
 
 }  // namespace beatsim::render

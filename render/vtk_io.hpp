@@ -35,6 +35,7 @@ struct VolumeFields {
   Eigen::VectorXd von_mises;      // #T or #N, MPa ("von_mises"); computed from stress when empty
   At tensors_at = At::cells;      // where stress, strain and von_mises live
   std::vector<Field> extra;       // anything else (e.g. reaction forces)
+  bool node_sets = false;  // each node set as an Int32 point array "set:<name>" (read_vtu_mesh reads them)
 };
 
 // Von Mises equivalent stress of each row of a #k by 6 Voigt stress (XX YY ZZ XY YZ XZ):
@@ -45,10 +46,16 @@ Eigen::VectorXd von_mises(const Eigen::MatrixXd& stress);
 // about 1.4x larger; ParaView and VTK's readers open both).
 enum class Compression { zlib, lz4 };
 
-// .vtu: VTK_TETRA cells for 4-node tets, VTK_QUADRATIC_TETRA for 10-node tets (TetMesh order is
-// VTK's), rest positions, fields as point or cell data. Binary appended, compressed.
+// The project's one .vtu writer: VTK_TETRA cells for 4-node tets, VTK_QUADRATIC_TETRA for 10-node
+// tets (TetMesh order is VTK's), rest positions, fields as point or cell data, node sets when
+// asked (read_vtu_mesh reads them back). Binary appended, compressed.
 void write_vtu(const std::filesystem::path& file, const mesh::TetMesh& mesh, const VolumeFields& fields = {},
                Compression compression = Compression::zlib);
+
+// Reads a volume mesh back (what write_vtu writes, or any .vtu of linear or quadratic tets):
+// nodes, tets and the "set:<name>" arrays as node sets, in set order. Throws std::invalid_argument
+// naming the file and the problem.
+mesh::TetMesh read_vtu_mesh(const std::filesystem::path& file);
 
 // .vtp of a triangle surface at the given positions (#V by 3, or the surface's own when empty)
 // with point/cell fields (rows #V or #F).

@@ -1,4 +1,4 @@
-// Mesh files: .vtu and TetGen round trips, surfaces through OpenMesh, bad files.
+// Mesh files: TetGen round trips, surfaces through OpenMesh, bad files (.vtu: tests/render).
 #include "mesh/io.hpp"
 
 #include <gmock/gmock.h>
@@ -22,24 +22,6 @@ TetMesh small_mesh(int order) {
   s.mesh.order = order;
   s.mesh.edge_length = 8;
   return make_membrane_mesh(s);
-}
-
-TEST(MeshIo, VtuRoundTripKeepsNodesTetsAndOrderedSets) {
-  const auto dir = test::scratch_dir("mesh_io_vtu");
-  for (int order : {1, 2}) {
-    const TetMesh m = small_mesh(order);
-    const auto file = dir / ("m" + std::to_string(order) + ".vtu");
-    write_vtu(m, file);
-    const TetMesh back = read_vtu(file);
-    EXPECT_EQ(back.nodes, m.nodes);  // exact: written with max_digits10
-    EXPECT_EQ(back.tets, m.tets);
-    EXPECT_EQ(back.node_sets, m.node_sets);
-    std::ifstream in(file);
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    const std::string text = buffer.str();
-    EXPECT_THAT(text, HasSubstr(order == 2 ? "\n24\n" : "\n10\n"));  // VTK cell type
-  }
 }
 
 TEST(MeshIo, TetgenRoundTrip) {
@@ -76,11 +58,6 @@ TEST(MeshIo, SurfacesGoThroughOpenMesh) {
 
 TEST(MeshIo, BadFilesNameTheFile) {
   const auto dir = test::scratch_dir("mesh_io_bad");
-  std::ofstream(dir / "junk.vtu") << "<VTKFile type=\"PolyData\"></VTKFile>";
-  EXPECT_THAT([&] { read_vtu(dir / "junk.vtu"); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("junk.vtu")));
-  EXPECT_THAT([&] { read_vtu(dir / "missing.vtu"); },
-              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("missing.vtu")));
   std::ofstream(dir / "short.node") << "4 3 0 0\n0 0 0 0\n";
   std::ofstream(dir / "short.ele") << "0 4 0\n";
   EXPECT_THAT([&] { read_tetgen(dir / "short"); },

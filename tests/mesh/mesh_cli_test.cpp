@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "mesh/io.hpp"
+#include "render/vtk_io.hpp"
 #include "tests/support/run_command.hpp"
 
 namespace beatsim::test {
@@ -23,7 +24,7 @@ TEST(MeshCli, WritesVtuSurfacesAndStats) {
   EXPECT_THAT(r.out, HasSubstr("min_dihedral_deg: "));
   EXPECT_THAT(r.out, HasSubstr("(pi a^2 t)"));
   EXPECT_THAT(r.out, HasSubstr("set dots: 31"));
-  const mesh::TetMesh m = mesh::read_vtu(vtu);
+  const mesh::TetMesh m = render::read_vtu_mesh(vtu);
   EXPECT_EQ(m.order(), 1);
   EXPECT_EQ(m.set("rim").size(), 16u);
   EXPECT_THAT(r.out, HasSubstr("nodes: " + std::to_string(m.node_count()) + "\n"));
@@ -40,7 +41,7 @@ TEST(MeshCli, HeartPatchAndTips) {
   r = run_beatsim("mesh --scene membrane --set mesh.order=1 --tip 10,0 --tip=-10,5 -o " +
                   (dir / "t.vtu").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(mesh::read_vtu(dir / "t.vtu").set("tip1").size() >= 13, true);
+  EXPECT_EQ(render::read_vtu_mesh(dir / "t.vtu").set("tip1").size() >= 13, true);
 }
 
 TEST(MeshCli, BadInputExitsTwoWithAReason) {

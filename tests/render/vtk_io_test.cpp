@@ -13,6 +13,7 @@
 #include <vtkXMLUnstructuredGridReader.h>
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <random>
 
@@ -98,6 +99,33 @@ TEST(VtkIo, VtuLinearAndQuadraticRoundTrip) {
           f.stress(t, 5), f.stress(t, 4), f.stress(t, 2);
       const double J2 = 0.5 * ((S * S).trace() - S.trace() * S.trace() / 3);
       ASSERT_NEAR(vm->GetComponent(t, 0), std::sqrt(3 * J2), 1e-12);
+    }
+  }
+}
+
+// The mesh command's volume output: nodes, tets and ordered node sets come back exactly.
+TEST(VtkIo, VtuMeshRoundTripKeepsNodesTetsAndOrderedSets) {
+  const auto dir = test::scratch_dir("vtu_mesh");
+  mesh::TetMesh m = preview_mesh(mesh::load_scene("membrane"), 4, 3, 2);
+  m.node_sets["dots"] = {7, 2, 11};  // ordered: not sorted by node id
+  m.node_sets["clamp"] = {0, 1, 3};
+  VolumeFields sets;
+  sets.node_sets = true;
+  write_vtu(dir / "m.vtu", m, sets);
+  const mesh::TetMesh back = read_vtu_mesh(dir / "m.vtu");
+  EXPECT_EQ(back.nodes, m.nodes);  // exact: binary Float64
+  EXPECT_EQ(back.tets, m.tets);
+  EXPECT_EQ(back.node_sets, m.node_sets);
+  // Without node_sets the file carries none (volume recordings stay as they were).
+  write_vtu(dir / "plain.vtu", m);
+  EXPECT_TRUE(read_vtu_mesh(dir / "plain.vtu").node_sets.empty());
+  std::ofstream(dir / "junk.vtu") << "<VTKFile type=\"PolyData\"></VTKFile>";
+  for (const char* bad : {"junk.vtu", "missing.vtu"}) {
+    try {
+      read_vtu_mesh(dir / bad);
+      ADD_FAILURE() << bad << " was read";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
     }
   }
 }
