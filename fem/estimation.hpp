@@ -1,6 +1,6 @@
 // fem/estimation.hpp
-// Per-frame force estimation on the membrane from tracked node displacements, both estimators of
-// issue 3 side by side:
+// Per-frame force estimation on the membrane from tracked node displacements, both estimators
+// side by side:
 //   force_fem: the vision-driven solve (tracked displacements as Dirichlet conditions), the total
 //     reaction of the tracked nodes along -z;
 //   force_fem_regularised and the load location: the regularised estimator (fem/force_estimator.hpp);

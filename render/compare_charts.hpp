@@ -1,5 +1,5 @@
 // render/compare_charts.hpp
-// The plots of `beatsim compare` (the FEM-versus-Roark study, fem/compare.hpp): force versus
+// The plots of `beatsim compare` (the FEM-versus-Roark study, apps/experiments/experiments.hpp): force versus
 // deflection for each load eccentricity p (FEM with uniform pressure on the tip patch, FEM with
 // a rigid flat tip, Roark's eq. 4.1) and the convergence of the FEM deflection error with the
 // mesh (per element order, over the number of unknowns). The charts take plain values;
@@ -31,7 +31,7 @@ struct CompareTables {
 };
 
 // force_deflection.csv and convergence.csv of a compare output directory (the columns named in
-// fem/compare.hpp). Throws std::invalid_argument naming the file, the line or the column.
+// apps/experiments/experiments.hpp). Throws std::invalid_argument naming the file, the line or the column.
 CompareTables read_compare_tables(const std::filesystem::path& dir);
 
 // Writes into dir: force_deflection_p<P>_t<T>_r<R>.png per curve (three lines) and, when there is

@@ -1,4 +1,4 @@
-// FEM speed figures (issue 3). Run single-threaded for the "one core" figures:
+// FEM speed figures. Run single-threaded for the "one core" figures:
 //   OMP_NUM_THREADS=1 build/dev/tests/bench/fem_bench
 // Figures are benchmark times plus counters (factor bytes, bandwidths, solver ratios, memory).
 // GCC 12 reports false null dereferences inside Eigen's sparse solvers' templates at -O3.
@@ -145,7 +145,7 @@ void BM_MembraneFloatSuperpositionError(benchmark::State& state) {
 }
 BENCHMARK(BM_MembraneFloatSuperpositionError)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// The issue's condensation onto the paper's 47 surface nodes (31 dots + 16 rim nodes).
+// The condensation onto the paper's 47 surface nodes (31 dots + 16 rim nodes).
 void BM_CondenseOntoThe47PaperNodes(benchmark::State& state) {
   Membrane& m = membrane();
   std::vector<int> S = m.mesh.node_sets.at("dots");

@@ -1,4 +1,4 @@
-// tests/bench/vision_bench.cpp: vision speed figures (issue 4): the full dot pipeline per stereo
+// tests/bench/vision_bench.cpp: vision speed figures: the full dot pipeline per stereo
 // frame at 640x480 (remap both, detect, associate, match, triangulate), SSD tracking of one point,
 // and side by side: our blob stage vs cv::SimpleBlobDetector, our scanline SSD vs cv::matchTemplate
 // over the whole right image. One OpenCV thread (the floors are per core).

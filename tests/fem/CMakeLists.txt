@@ -3,8 +3,8 @@ beatsim_test(NAME fem_unit_tests LABEL unit
   DEPS beatsim::fem)
 # Finer meshes: the regularised estimator against a finer truth mesh, the Roark validation.
 beatsim_test(NAME fem_integration_tests LABEL integration
-  SOURCES estimator_test.cpp cli_test.cpp coarse_mesh_test.cpp
+  SOURCES estimator_itest.cpp cli_itest.cpp coarse_mesh_itest.cpp
   DEPS beatsim::fem beatsim::mesh)
 beatsim_test(NAME fem_slow_tests LABEL slow TIMEOUT 1800
-  SOURCES validation_test.cpp
+  SOURCES validation_itest.cpp
   DEPS beatsim::fem beatsim::mesh)

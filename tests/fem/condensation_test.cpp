@@ -45,7 +45,7 @@ TEST(Condensation, SchurComplementMatchesADenseReference) {
   EXPECT_THROW(compliance(model, S), std::invalid_argument);
 }
 
-// The exactness test: for random contact displacements the local model's force equals a
+// The exactness test: for random contact displacements the local model's force equals a
 // full re-solve with the contact nodes prescribed, within 1e-8 relative.
 TEST(LocalModel, ForceEqualsAFullResolveForRandomContactDisplacements) {
   const mesh::TetMesh m = test::make_quadratic(test::disc_mesh(39, 1.6, 5, 1));

@@ -5,6 +5,6 @@ beatsim_test(NAME mesh_unit_tests LABEL unit
 # The CLI's .vtu output is read back through render (the one VTK XML reader and writer).
 if(BEATSIM_WITH_VTK)
   beatsim_test(NAME mesh_integration_tests LABEL integration
-    SOURCES mesh_cli_test.cpp
+    SOURCES mesh_cli_itest.cpp
     DEPS beatsim::mesh beatsim::render)
 endif()

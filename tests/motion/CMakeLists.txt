@@ -2,5 +2,5 @@ beatsim_test(NAME motion_unit_tests LABEL unit
   SOURCES motion_prediction_test.cpp
   DEPS beatsim::vision)
 beatsim_test(NAME motion_integration_tests LABEL integration
-  SOURCES recorded_heart_motion_test.cpp
+  SOURCES recorded_heart_motion_itest.cpp
   DEPS beatsim::vision)

@@ -1,4 +1,4 @@
-// Issue 4's accuracy floors on the digital twin (640 x 480, cameras about 250 mm away), with the
+// The vision accuracy floors on the digital twin (640 x 480, cameras about 250 mm away), with the
 // vision module's estimators: calibration from rendered chessboards, and triangulated dots from
 // rendered membranes. The twin's ground truth comes from its own ray caster and a field the
 // estimators never see.

@@ -1,5 +1,5 @@
 // The main job, shortened (--quick): every experiment runs end to end on the twin and the floors
-// of issue 7 hold. The twin's truth comes from a finer reference mesh and its own camera model,
+// of the main job hold. The twin's truth comes from a finer reference mesh and its own camera model,
 // not from the estimators (DESIGN.md).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The converged FEM against the Roark oracle (issue 3): deflection under the load centre within
+// The converged FEM against the Roark oracle: deflection under the load centre within
 // 2 % of eq. 4.1 for p = 0, 10, 20 mm (uniform pressure on a 1.5 mm tip patch, 10-node elements),
 // and the profile within 2 % of eq. 4.2's maximum farther than 3 t from the load.
 #include <gtest/gtest.h>
