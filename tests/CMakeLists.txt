@@ -46,7 +46,7 @@ function(beatsim_benchmark)
   beatsim_flags(${ARG_NAME})
 endfunction()
 
-foreach(dir support mesh fem vision motion twin haptic session igtl sweep render apps reference bench fuzz)
+foreach(dir support mesh fem vision vision/twin motion haptic session igtl sweep render apps reference bench fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     if(dir STREQUAL "render" AND NOT BEATSIM_WITH_VTK)
       continue()

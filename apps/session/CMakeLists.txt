@@ -4,7 +4,7 @@
 # VTK (the viewer's frame, the FEM volume series) and exists only with VTK.
 beatsim_module(session
   SOURCES frame_source.cpp synthetic_stage.cpp fem_stage.cpp vision_stage.cpp stages.cpp devices.cpp platform.cpp tick_log.cpp workers.cpp session.cpp runner.cpp
-  PUBLIC_DEPS beatsim::haptic beatsim::fem beatsim::vision beatsim::mesh Threads::Threads)
+  PUBLIC_DEPS beatsim::haptic beatsim::fem beatsim::vision beatsim::twin beatsim::mesh Threads::Threads)
 if(BEATSIM_WITH_VTK)
   beatsim_module(session_view
     SOURCES view_frame.cpp volume_output.cpp live_view.cpp replay.cpp

@@ -13,7 +13,7 @@
 
 #include "tests/support/test_support.hpp"
 #include "vision/recorded_motion.hpp"
-#include "vision/twin_heart.hpp"
+#include "vision/twin/heart.hpp"
 
 namespace beatsim::vision {
 namespace {

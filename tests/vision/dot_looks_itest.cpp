@@ -11,9 +11,9 @@
 #include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
-#include "vision/twin.hpp"
-#include "vision/twin_membrane.hpp"
-#include "vision/twin_rig.hpp"
+#include "vision/twin/renderer.hpp"
+#include "vision/twin/membrane.hpp"
+#include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {
 namespace {
