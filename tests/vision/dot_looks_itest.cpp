@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "tests/twin/twin_test_util.hpp"
+#include "tests/vision/twin/test_util.hpp"
 #include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"

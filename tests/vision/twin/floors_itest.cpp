@@ -107,7 +107,7 @@ DisplacementField dome(double a, double depth, Eigen::Vector2d c) {
   };
 }
 
-// Dots detected by an independent intensity centroid (tests/twin/twin_test_util.hpp) seeded at
+// Dots detected by an independent intensity centroid (tests/vision/twin/test_util.hpp) seeded at
 // the true projections, mapped to rectified coordinates and triangulated by vision's code.
 TEST(TwinFloors, TriangulatedDotsMeetTheDotFloors) {
   const StereoRig rig = make_twin_rig({});

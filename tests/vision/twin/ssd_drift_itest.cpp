@@ -1,4 +1,4 @@
-// tests/twin/ssd_drift_itest.cpp: vision's SsdTracker on the twin's heart patch wearing a texture
+// tests/vision/twin/ssd_drift_itest.cpp: vision's SsdTracker on the twin's heart patch wearing a texture
 // neither the tracker nor the twin's own texture was tuned on (random plane waves, no vessels),
 // moved along one closed loop of the paper's trajectory. The loop ends where it started, so the
 // change of the 3-D error between the first and the last frame is the drift the tracker
