@@ -7,9 +7,9 @@
 
 #include "vision/camera.hpp"
 #include "vision/sequence.hpp"
-#include "vision/twin/renderer.hpp"
 #include "vision/twin/heart.hpp"
 #include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::session {
 

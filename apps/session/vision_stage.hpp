@@ -23,9 +23,9 @@
 #include "vision/rig.hpp"
 #include "vision/sequence.hpp"
 #include "vision/ssd_tracker.hpp"
-#include "vision/twin/renderer.hpp"
 #include "vision/twin/heart.hpp"
 #include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
 
 namespace beatsim::session {
 

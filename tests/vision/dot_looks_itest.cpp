@@ -11,8 +11,8 @@
 #include "vision/camera.hpp"
 #include "vision/dot_tracker.hpp"
 #include "vision/rectify.hpp"
-#include "vision/twin/renderer.hpp"
 #include "vision/twin/membrane.hpp"
+#include "vision/twin/renderer.hpp"
 #include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {

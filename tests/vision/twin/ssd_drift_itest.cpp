@@ -12,9 +12,9 @@
 
 #include "vision/rectify.hpp"
 #include "vision/ssd_tracker.hpp"
-#include "vision/twin/renderer.hpp"
 #include "vision/twin/camera.hpp"
 #include "vision/twin/heart.hpp"
+#include "vision/twin/renderer.hpp"
 #include "vision/twin/rig.hpp"
 
 namespace beatsim::vision {
