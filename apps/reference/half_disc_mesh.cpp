@@ -58,9 +58,14 @@ Eigen::Vector2d HalfDiscMesh::grid_coordinates(const Eigen::Vector2d& local_xy) 
           2.0 * std::clamp(u, 0.0, static_cast<double>(core + radial))};
 }
 
-HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
-  validate(problem);
-  const MeshSize size = mesh_size(problem.mesh_level);
+namespace {
+
+int& grid_at(HalfDiscMesh& m, int i, int j, int k) {
+  return m.grid[static_cast<std::size_t>((k * m.nj + j) * m.ni + i)];
+}
+
+// The map's parameters and the empty grid of half-indices.
+HalfDiscMesh map_parameters(const ReferenceProblem& problem, const MeshSize& size) {
   HalfDiscMesh m;
   m.r0 = problem.load_point.norm();
   m.phi = m.r0 > 0 ? std::atan2(problem.load_point.y(), problem.load_point.x()) : 0.0;
@@ -74,37 +79,62 @@ HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
   m.nj = 2 * (size.core + size.radial) + 1;
   m.nk = 2 * size.layers + 1;
   m.grid.assign(static_cast<std::size_t>(m.ni * m.nj * m.nk), -1);
-  const double t = problem.membrane.thickness;
+  return m;
+}
+
+// Nodes at the grid's half-indices on the star-shaped map about p; fills the grid's ids.
+void place_nodes(HalfDiscMesh& m, const MeshSize& size, double t) {
   // Layers thinner towards the top face, where the bonded tip's edge concentrates the strain.
   const double layer_g = growth(t, t * size.top_layer, size.layers);
-
   std::vector<Eigen::Vector3d> xyz;
-  auto grid = [&](int i, int j, int k) -> int& {
-    return m.grid[static_cast<std::size_t>((k * m.nj + j) * m.ni + i)];
-  };
   for (int k = 0; k < m.nk; ++k) {
     const double z = -geometric(size.layers - 0.5 * k, t * size.top_layer, layer_g);
     for (int j = 0; j < m.nj; ++j) {
       for (int i = 0; i < m.ni; ++i) {
         const int odd = (i % 2) + (j % 2) + (k % 2);
         if (j == 0) {  // the axis through p: one node per height, shared by every angle
-          grid(i, j, k) = i == 0 ? static_cast<int>(xyz.size()) : grid(0, 0, k);
+          grid_at(m, i, j, k) = i == 0 ? static_cast<int>(xyz.size()) : grid_at(m, 0, 0, k);
           if (i == 0) xyz.emplace_back(m.r0, 0.0, z);
           continue;
         }
         if (odd > 1) continue;  // serendipity elements have no face or body centre nodes
         const double theta = std::numbers::pi * i / (m.ni - 1);
         const double rho = m.rho(0.5 * j, theta);
-        grid(i, j, k) = static_cast<int>(xyz.size());
+        grid_at(m, i, j, k) = static_cast<int>(xyz.size());
         xyz.emplace_back(m.r0 + rho * std::cos(theta), rho * std::sin(theta), z);
       }
     }
   }
   m.nodes.resize(static_cast<Eigen::Index>(xyz.size()), 3);
   for (std::size_t n = 0; n < xyz.size(); ++n) m.nodes.row(static_cast<Eigen::Index>(n)) = xyz[n].transpose();
+}
 
-  // Elements: edge 1-2 along rho, 1-4 along theta, 1-5 along z, so (rho, theta, z) is
-  // right-handed and the Jacobian positive.
+// The 15-node wedge of the innermost ring at angle index I, layer index K, collapsed onto p.
+std::array<int, 15> wedge_at(const HalfDiscMesh& m, int I, int K) {
+  return {m.at(0, 0, K),     m.at(I, 2, K),         m.at(I + 2, 2, K),     m.at(0, 0, K + 2),
+          m.at(I, 2, K + 2), m.at(I + 2, 2, K + 2), m.at(I, 1, K),         m.at(I + 1, 2, K),
+          m.at(I + 2, 1, K), m.at(I, 1, K + 2),     m.at(I + 1, 2, K + 2), m.at(I + 2, 1, K + 2),
+          m.at(0, 0, K + 1), m.at(I, 2, K + 1),     m.at(I + 2, 2, K + 1)};
+}
+
+// The 20-node hexahedron whose lowest corner is at half-indices (I, J, K).
+std::array<int, 20> hex_at(const HalfDiscMesh& m, int I, int J, int K) {
+  std::array<int, 20> h{};
+  const int ci[4] = {I, I, I + 2, I + 2}, cj[4] = {J, J + 2, J + 2, J};
+  for (int c = 0; c < 4; ++c) {
+    h[static_cast<std::size_t>(c)] = m.at(ci[c], cj[c], K);
+    h[static_cast<std::size_t>(c + 4)] = m.at(ci[c], cj[c], K + 2);
+    const int d = (c + 1) % 4;  // mid-edge of corners c and d
+    h[static_cast<std::size_t>(c + 8)] = m.at((ci[c] + ci[d]) / 2, (cj[c] + cj[d]) / 2, K);
+    h[static_cast<std::size_t>(c + 12)] = m.at((ci[c] + ci[d]) / 2, (cj[c] + cj[d]) / 2, K + 2);
+    h[static_cast<std::size_t>(c + 16)] = m.at(ci[c], cj[c], K + 1);
+  }
+  return h;
+}
+
+// Elements: edge 1-2 along rho, 1-4 along theta, 1-5 along z, so (rho, theta, z) is
+// right-handed and the Jacobian positive.
+void connect_elements(HalfDiscMesh& m, const MeshSize& size) {
   for (int kl = 0; kl < size.layers; ++kl) {
     const int K = 2 * kl;
     for (int ia = 0; ia < size.angular; ++ia) {
@@ -113,32 +143,19 @@ HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
         const int J = 2 * jr;
         const bool top_layer = kl == size.layers - 1, in_footprint = jr < size.core;
         if (jr == 0) {
-          const std::array<int, 15> w{grid(0, 0, K),     grid(I, 2, K),         grid(I + 2, 2, K),
-                                      grid(0, 0, K + 2), grid(I, 2, K + 2),     grid(I + 2, 2, K + 2),
-                                      grid(I, 1, K),     grid(I + 1, 2, K),     grid(I + 2, 1, K),
-                                      grid(I, 1, K + 2), grid(I + 1, 2, K + 2), grid(I + 2, 1, K + 2),
-                                      grid(0, 0, K + 1), grid(I, 2, K + 1),     grid(I + 2, 2, K + 1)};
           if (top_layer) m.footprint_wedges.push_back(static_cast<int>(m.wedges.size()));
-          m.wedges.push_back(w);
+          m.wedges.push_back(wedge_at(m, I, K));
           continue;
         }
-        std::array<int, 20> h{};
-        const int ci[4] = {I, I, I + 2, I + 2}, cj[4] = {J, J + 2, J + 2, J};
-        for (int c = 0; c < 4; ++c) {
-          h[static_cast<std::size_t>(c)] = grid(ci[c], cj[c], K);
-          h[static_cast<std::size_t>(c + 4)] = grid(ci[c], cj[c], K + 2);
-          const int d = (c + 1) % 4;  // mid-edge of corners c and d
-          h[static_cast<std::size_t>(c + 8)] = grid((ci[c] + ci[d]) / 2, (cj[c] + cj[d]) / 2, K);
-          h[static_cast<std::size_t>(c + 12)] = grid((ci[c] + ci[d]) / 2, (cj[c] + cj[d]) / 2, K + 2);
-          h[static_cast<std::size_t>(c + 16)] = grid(ci[c], cj[c], K + 1);
-        }
         if (top_layer && in_footprint) m.footprint_hexes.push_back(static_cast<int>(m.hexes.size()));
-        m.hexes.push_back(h);
+        m.hexes.push_back(hex_at(m, I, J, K));
       }
     }
   }
+}
 
-  // Node sets, each id once, ascending.
+// Node sets, each id once, ascending.
+void collect_node_sets(HalfDiscMesh& m, const MeshSize& size) {
   const int top_k = m.nk - 1, rim_j = m.nj - 1, edge_j = 2 * size.core;
   auto add = [](std::vector<int>& set, int id) {
     if (id >= 0) set.push_back(id);
@@ -146,7 +163,7 @@ HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
   for (int k = 0; k < m.nk; ++k)
     for (int j = 0; j < m.nj; ++j)
       for (int i = 0; i < m.ni; ++i) {
-        const int id = grid(i, j, k);
+        const int id = m.at(i, j, k);
         if (id < 0 || (j == 0 && i > 0)) continue;
         if (j == rim_j) add(m.rim, id);
         if (j == 0 || i == 0 || i == m.ni - 1) add(m.symmetry, id);
@@ -157,7 +174,18 @@ HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
     std::sort(set->begin(), set->end());
     set->erase(std::unique(set->begin(), set->end()), set->end());
   }
-  m.load_node = grid(0, 0, top_k);
+  m.load_node = m.at(0, 0, top_k);
+}
+
+}  // namespace
+
+HalfDiscMesh half_disc_mesh(const ReferenceProblem& problem) {
+  validate(problem);
+  const MeshSize size = mesh_size(problem.mesh_level);
+  HalfDiscMesh m = map_parameters(problem, size);
+  place_nodes(m, size, problem.membrane.thickness);
+  connect_elements(m, size);
+  collect_node_sets(m, size);
   return m;
 }
 
