@@ -8,16 +8,18 @@
 
 namespace beatsim::reference {
 
-mesh::TetMesh full_disc(const ReferenceResult& r, std::vector<Eigen::MatrixX3d>& displacement) {
-  if (!r.has_field()) throw std::invalid_argument("reference: this result has no displacement field");
-  const HalfDiscMesh& m = *r.mesh;
-  const Eigen::Matrix2d rot = Eigen::Rotation2Dd(m.phi).toRotationMatrix();
-  // Corner nodes (even half-indices) of the half model, then the mirror copies of those off the
-  // symmetry plane: index [copy][half id] -> new id.
-  std::array<std::vector<int>, 2> id{std::vector<int>(static_cast<std::size_t>(m.nodes.rows()), -1),
-                                     std::vector<int>(static_cast<std::size_t>(m.nodes.rows()), -1)};
-  std::vector<std::pair<int, int>> sources;  // (half id, mirrored)
-  mesh::TetMesh out;
+namespace {
+
+// Node ids of the full disc: index [copy][half id] -> new id, -1 where none.
+using CopyIds = std::array<std::vector<int>, 2>;
+// The half model's node each full-disc node copies: (half id, mirrored).
+using Sources = std::vector<std::pair<int, int>>;
+
+// Corner nodes (even half-indices) of the half model, then the mirror copies of those off the
+// symmetry plane; the top ones form the node set "top".
+CopyIds number_corner_nodes(const HalfDiscMesh& m, Sources& sources, mesh::TetMesh& out) {
+  CopyIds id{std::vector<int>(static_cast<std::size_t>(m.nodes.rows()), -1),
+             std::vector<int>(static_cast<std::size_t>(m.nodes.rows()), -1)};
   for (int copy = 0; copy < 2; ++copy)
     for (int k = 0; k < m.nk; k += 2)
       for (int j = 0; j < m.nj; j += 2)
@@ -34,6 +36,14 @@ mesh::TetMesh full_disc(const ReferenceResult& r, std::vector<Eigen::MatrixX3d>&
           sources.emplace_back(h, copy);
           if (k == m.nk - 1) out.node_sets["top"].push_back(slot);
         }
+  return id;
+}
+
+// The full disc's node positions and displacements in the world frame.
+void place_world_nodes(const ReferenceResult& r, const Sources& sources, mesh::TetMesh& out,
+                       std::vector<Eigen::MatrixX3d>& displacement) {
+  const HalfDiscMesh& m = *r.mesh;
+  const Eigen::Matrix2d rot = Eigen::Rotation2Dd(m.phi).toRotationMatrix();
   auto world = [&](const Eigen::Vector3d& v, bool mirrored) {
     const Eigen::Vector2d w = rot * Eigen::Vector2d(v.x(), mirrored ? -v.y() : v.y());
     return Eigen::Vector3d(w.x(), w.y(), v.z());
@@ -47,8 +57,11 @@ mesh::TetMesh full_disc(const ReferenceResult& r, std::vector<Eigen::MatrixX3d>&
       displacement[row].row(static_cast<Eigen::Index>(n)) =
           world(r.displacement[row].row(h).transpose(), mirrored).transpose();
   }
-  // Each index cell split into six tetrahedra about its diagonal 0-6 (conforming on a structured
-  // grid); the cells collapsed onto the load axis lose their degenerate tetrahedra.
+}
+
+// Each index cell split into six tetrahedra about its diagonal 0-6 (conforming on a structured
+// grid); the cells collapsed onto the load axis lose their degenerate tetrahedra.
+void split_cells_into_tets(const HalfDiscMesh& m, const CopyIds& id, mesh::TetMesh& out) {
   static constexpr int split[6][4] = {{0, 1, 2, 6}, {0, 2, 3, 6}, {0, 3, 7, 6},
                                       {0, 7, 4, 6}, {0, 4, 5, 6}, {0, 5, 1, 6}};
   std::vector<Eigen::Vector4i> tets;
@@ -77,6 +90,17 @@ mesh::TetMesh full_disc(const ReferenceResult& r, std::vector<Eigen::MatrixX3d>&
   out.tets.resize(static_cast<Eigen::Index>(tets.size()), 4);
   for (std::size_t t = 0; t < tets.size(); ++t)
     out.tets.row(static_cast<Eigen::Index>(t)) = tets[t].transpose();
+}
+
+}  // namespace
+
+mesh::TetMesh full_disc(const ReferenceResult& r, std::vector<Eigen::MatrixX3d>& displacement) {
+  if (!r.has_field()) throw std::invalid_argument("reference: this result has no displacement field");
+  mesh::TetMesh out;
+  Sources sources;
+  const CopyIds id = number_corner_nodes(*r.mesh, sources, out);
+  place_world_nodes(r, sources, out, displacement);
+  split_cells_into_tets(*r.mesh, id, out);
   return out;
 }
 
