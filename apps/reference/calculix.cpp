@@ -152,40 +152,41 @@ fs::path default_cache_dir() {
   return fs::temp_directory_path() / "beatsim-reference";
 }
 
-CalculixRun run_calculix(const std::string& deck, const std::vector<double>& expected_times,
-                         const RunOptions& o) {
-  const fs::path cache = o.cache_dir.empty() ? default_cache_dir() : o.cache_dir;
-  CalculixRun run;
-  run.hash = deck_hash(deck);
-  run.dir = cache / run.hash;
-  // A complete entry holds the identical deck and a .dat with every output time; anything else
-  // (another deck under this hash, a damaged entry) is never used.
-  if (fs::exists(run.dir / "deck.dat") && slurp(run.dir / "deck.inp") == deck) {
-    run.dat = slurp(run.dir / "deck.dat");
-    const auto blocks = parse_dat(run.dat, (run.dir / "deck.dat").string());
-    bool complete = true;
-    for (double t : expected_times) complete = complete && has_time(blocks, t);
-    if (complete) {
-      run.cached = true;
-      return run;
-    }
-  }
+namespace {
+
+// A complete entry holds the identical deck and a .dat with every output time; anything else
+// (another deck under this hash, a damaged entry) is never used.
+bool read_cached_entry(CalculixRun& run, const std::string& deck, const std::vector<double>& expected_times) {
+  if (!fs::exists(run.dir / "deck.dat") || slurp(run.dir / "deck.inp") != deck) return false;
+  run.dat = slurp(run.dir / "deck.dat");
+  const auto blocks = parse_dat(run.dat, (run.dir / "deck.dat").string());
+  bool complete = true;
+  for (double t : expected_times) complete = complete && has_time(blocks, t);
+  if (complete) run.cached = true;
+  return complete;
+}
+
+// A fresh work folder in the cache holding the deck, unique to this process.
+fs::path prepare_work_folder(const fs::path& cache, const std::string& hash, const std::string& deck) {
   std::error_code ec;
   fs::create_directories(cache, ec);
-  const fs::path tmp = cache / (run.hash + ".tmp-" + std::to_string(::getpid()) + "-" +
+  const fs::path tmp = cache / (hash + ".tmp-" + std::to_string(::getpid()) + "-" +
                                 std::to_string(std::random_device{}() % 1000000));
   fs::remove_all(tmp, ec);
   if (!fs::create_directories(tmp, ec))
     throw CalculixError(tmp.string() + ": cannot create the CalculiX work folder (" + ec.message() + ")");
-  {
-    std::ofstream out(tmp / "deck.inp", std::ios::binary);
-    out << deck;
-    if (!out) throw CalculixError((tmp / "deck.inp").string() + ": cannot write the deck");
-  }
+  std::ofstream out(tmp / "deck.inp", std::ios::binary);
+  out << deck;
+  if (!out) throw CalculixError((tmp / "deck.inp").string() + ": cannot write the deck");
+  return tmp;
+}
+
+// Runs ccx in the work folder and reads its .dat into run; on failure the folder is kept as
+// <hash>.failed for inspection and CalculixError thrown.
+void solve_in_work_folder(const fs::path& tmp, const fs::path& cache, CalculixRun& run,
+                          const std::vector<double>& expected_times, const RunOptions& o) {
+  std::error_code ec;
   const fs::path deck_file = run.dir / "deck.inp";
-  if (o.progress)
-    o.progress("reference: solving deck " + run.hash + " with " + ccx_executable(o) + " in " + tmp.string());
-  const auto start = std::chrono::steady_clock::now();
   const int rc = run_ccx(tmp, o);
   const std::string log = slurp(tmp / "ccx.log");
   auto fail = [&](const std::string& why) {
@@ -209,12 +210,34 @@ CalculixRun run_calculix(const std::string& deck, const std::vector<double>& exp
   const auto blocks = parse_dat(run.dat, (tmp / "deck.dat").string());
   for (double t : expected_times)
     if (!has_time(blocks, t)) fail("did not converge to step time " + std::to_string(t));
+}
+
+// Moves the solved work folder to the cache entry of its hash.
+void store_result(const fs::path& tmp, const CalculixRun& run) {
+  std::error_code ec;
   fs::remove_all(run.dir, ec);
   fs::rename(tmp, run.dir, ec);
   if (ec) {
     fs::remove_all(tmp);
     throw CalculixError(run.dir.string() + ": cannot store the CalculiX result (" + ec.message() + ")");
   }
+}
+
+}  // namespace
+
+CalculixRun run_calculix(const std::string& deck, const std::vector<double>& expected_times,
+                         const RunOptions& o) {
+  const fs::path cache = o.cache_dir.empty() ? default_cache_dir() : o.cache_dir;
+  CalculixRun run;
+  run.hash = deck_hash(deck);
+  run.dir = cache / run.hash;
+  if (read_cached_entry(run, deck, expected_times)) return run;
+  const fs::path tmp = prepare_work_folder(cache, run.hash, deck);
+  if (o.progress)
+    o.progress("reference: solving deck " + run.hash + " with " + ccx_executable(o) + " in " + tmp.string());
+  const auto start = std::chrono::steady_clock::now();
+  solve_in_work_folder(tmp, cache, run, expected_times, o);
+  store_result(tmp, run);
   if (o.progress)
     o.progress(
         "reference: deck " + run.hash + " solved in " +
