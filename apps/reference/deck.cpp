@@ -45,11 +45,16 @@ std::vector<double> output_times(const ReferenceProblem& p) {
   return t;
 }
 
-std::string write_deck(const ReferenceProblem& p, const HalfDiscMesh& m) {
-  std::ostringstream out;
+namespace {
+
+void write_header(std::ostringstream& out, const ReferenceProblem& p, const HalfDiscMesh& m) {
   out << "** beatsim reference deck (CalculiX): " << describe(p) << "\n"
       << "** Half-disc model: local frame with the load point at (" << num(m.r0)
       << ", 0), symmetry plane y = 0; world = local rotated by " << num(m.phi) << " rad about z.\n";
+}
+
+// Nodes, elements (wedges numbered after the hexes) and the node sets.
+void write_mesh(std::ostringstream& out, const HalfDiscMesh& m) {
   out << "*NODE, NSET=NALL\n";
   for (Eigen::Index n = 0; n < m.nodes.rows(); ++n)
     out << n + 1 << ", " << num(m.nodes(n, 0)) << ", " << num(m.nodes(n, 1)) << ", " << num(m.nodes(n, 2))
@@ -69,6 +74,9 @@ std::string write_deck(const ReferenceProblem& p, const HalfDiscMesh& m) {
   write_set(out, kRimSet, m.rim);
   write_set(out, "SYM", m.symmetry);
   write_set(out, kTipSet, m.footprint);
+}
+
+void write_material(std::ostringstream& out, const ReferenceProblem& p) {
   out << "*MATERIAL, NAME=RUBBER\n";
   const double E = p.membrane.E, nu = p.membrane.nu;
   if (p.material == Material::neo_hookean) {
@@ -79,8 +87,16 @@ std::string write_deck(const ReferenceProblem& p, const HalfDiscMesh& m) {
     out << "*ELASTIC\n" << num(E) << ", " << num(nu) << "\n";
   }
   out << "*SOLID SECTION, ELSET=EHEX, MATERIAL=RUBBER\n*SOLID SECTION, ELSET=EWEDGE, MATERIAL=RUBBER\n";
+}
+
+// The clamped rim, the symmetry plane and (rigid tip) the footprint held in-plane.
+void write_fixed_boundary(std::ostringstream& out, const ReferenceProblem& p) {
   out << "*BOUNDARY\n" << kRimSet << ", 1, 3, 0.\nSYM, 2, 2, 0.\n";
   if (p.load == Load::rigid_tip) out << kTipSet << ", 1, 2, 0.\n";
+}
+
+// The output time points (nonlinear) and the step's opening with its increment control.
+void write_step_start(std::ostringstream& out, const ReferenceProblem& p) {
   const std::vector<double> times = output_times(p);
   if (p.nonlinear) {
     out << "*TIME POINTS, NAME=OUT\n";
@@ -92,23 +108,43 @@ std::string write_deck(const ReferenceProblem& p, const HalfDiscMesh& m) {
   } else {
     out << "*STEP\n*STATIC\n";
   }
+}
+
+void write_load(std::ostringstream& out, const ReferenceProblem& p, const HalfDiscMesh& m) {
   const double level = p.levels.back();
   if (p.load == Load::rigid_tip) {
     out << "*BOUNDARY\n" << kTipSet << ", 3, 3, " << num(-level) << "\n";
-  } else {
-    // Uniform pressure on the top faces (face 2 of C3D20 and C3D15) of the footprint, the
-    // footprint's polygonal area being what the elements cover.
-    const double pressure = level / (std::numbers::pi * p.tip_radius * p.tip_radius);
-    out << "*DLOAD\n";
-    for (int e : m.footprint_hexes) out << e + 1 << ", P2, " << num(pressure) << "\n";
-    for (int e : m.footprint_wedges)
-      out << wedge0 + static_cast<std::size_t>(e) << ", P2, " << num(pressure) << "\n";
+    return;
   }
+  // Uniform pressure on the top faces (face 2 of C3D20 and C3D15) of the footprint, the
+  // footprint's polygonal area being what the elements cover.
+  const std::size_t wedge0 = m.hexes.size() + 1;
+  const double pressure = level / (std::numbers::pi * p.tip_radius * p.tip_radius);
+  out << "*DLOAD\n";
+  for (int e : m.footprint_hexes) out << e + 1 << ", P2, " << num(pressure) << "\n";
+  for (int e : m.footprint_wedges)
+    out << wedge0 + static_cast<std::size_t>(e) << ", P2, " << num(pressure) << "\n";
+}
+
+void write_outputs(std::ostringstream& out, const ReferenceProblem& p) {
   const std::string when = p.nonlinear ? ", TIME POINTS=OUT" : "";
   out << "*NODE PRINT, NSET=" << kTipSet << ", TOTALS=ONLY" << when << "\nRF\n";
   out << "*NODE PRINT, NSET=" << kRimSet << ", TOTALS=ONLY" << when << "\nRF\n";
   out << "*NODE PRINT, NSET=" << kAllSet << when << "\nU\n";
   out << "*END STEP\n";
+}
+
+}  // namespace
+
+std::string write_deck(const ReferenceProblem& p, const HalfDiscMesh& m) {
+  std::ostringstream out;
+  write_header(out, p, m);
+  write_mesh(out, m);
+  write_material(out, p);
+  write_fixed_boundary(out, p);
+  write_step_start(out, p);
+  write_load(out, p, m);
+  write_outputs(out, p);
   return out.str();
 }
 
