@@ -206,8 +206,11 @@ Context::~Context() {
 #endif
 }
 
-std::vector<Output> run(const Context& ctx, const std::vector<Configuration>& configurations, const Job& job,
-                        Split split) {
+namespace {
+
+// This rank's share of the configurations, each failure kept as its message.
+std::vector<Record> run_assigned(const Context& ctx, const std::vector<Configuration>& configurations,
+                                 const Job& job, Split split) {
   std::vector<Record> mine;
   for (std::size_t i : assignment(configurations.size(), ctx.rank(), ctx.size(), split)) {
     Record r;
@@ -220,50 +223,49 @@ std::vector<Output> run(const Context& ctx, const std::vector<Configuration>& co
     }
     mine.push_back(std::move(r));
   }
-  std::vector<Record> all;
+  return mine;
+}
+
 #if BEATSIM_WITH_MPI
-  if (ctx.distributed()) {
-    const std::string buf = encode(mine);
-    const auto n = static_cast<long long>(buf.size());
-    std::vector<long long> sizes(static_cast<std::size_t>(ctx.size()));
-    MPI_Gather(&n, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-    // Gatherv counts are ints: send in chunks of at most 1 GiB per round.
-    std::vector<std::string> parts(static_cast<std::size_t>(ctx.size()));
-    for (std::size_t r = 0; r < parts.size(); ++r) parts[r].resize(static_cast<std::size_t>(sizes[r]));
-    long long longest = 0;
-    for (long long s : sizes) longest = std::max(longest, s);
-    MPI_Bcast(&longest, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
-    const long long chunk = 1LL << 30;
-    for (long long off = 0; off < longest || off == 0; off += chunk) {
-      const int mine_n = static_cast<int>(std::clamp(n - off, 0LL, chunk));
-      std::vector<int> counts(parts.size()), displs(parts.size());
-      std::string recv;
-      if (ctx.rank() == 0) {
-        int total = 0;
-        for (std::size_t r = 0; r < parts.size(); ++r) {
-          counts[r] = static_cast<int>(std::clamp(sizes[r] - off, 0LL, chunk));
-          displs[r] = total;
-          total += counts[r];
-        }
-        recv.resize(static_cast<std::size_t>(total));
+// Every rank's encoded records gathered on rank 0 (parts[r] from rank r; empty elsewhere).
+std::vector<std::string> gather_on_rank0(const Context& ctx, const std::string& buf) {
+  const auto n = static_cast<long long>(buf.size());
+  std::vector<long long> sizes(static_cast<std::size_t>(ctx.size()));
+  MPI_Gather(&n, 1, MPI_LONG_LONG, sizes.data(), 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  // Gatherv counts are ints: send in chunks of at most 1 GiB per round.
+  std::vector<std::string> parts(static_cast<std::size_t>(ctx.size()));
+  for (std::size_t r = 0; r < parts.size(); ++r) parts[r].resize(static_cast<std::size_t>(sizes[r]));
+  long long longest = 0;
+  for (long long s : sizes) longest = std::max(longest, s);
+  MPI_Bcast(&longest, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  const long long chunk = 1LL << 30;
+  for (long long off = 0; off < longest || off == 0; off += chunk) {
+    const int mine_n = static_cast<int>(std::clamp(n - off, 0LL, chunk));
+    std::vector<int> counts(parts.size()), displs(parts.size());
+    std::string recv;
+    if (ctx.rank() == 0) {
+      int total = 0;
+      for (std::size_t r = 0; r < parts.size(); ++r) {
+        counts[r] = static_cast<int>(std::clamp(sizes[r] - off, 0LL, chunk));
+        displs[r] = total;
+        total += counts[r];
       }
-      MPI_Gatherv(buf.data() + std::min<long long>(off, n), mine_n, MPI_CHAR, recv.data(), counts.data(),
-                  displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
-      if (ctx.rank() == 0)
-        for (std::size_t r = 0; r < parts.size(); ++r)
-          std::memcpy(parts[r].data() + off, recv.data() + displs[r], static_cast<std::size_t>(counts[r]));
-      if (longest == 0) break;
+      recv.resize(static_cast<std::size_t>(total));
     }
-    if (ctx.rank() != 0) return {};
-    for (const std::string& p : parts) decode(p, all);
-  } else {
-    all = std::move(mine);
+    MPI_Gatherv(buf.data() + std::min<long long>(off, n), mine_n, MPI_CHAR, recv.data(), counts.data(),
+                displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+    if (ctx.rank() == 0)
+      for (std::size_t r = 0; r < parts.size(); ++r)
+        std::memcpy(parts[r].data() + off, recv.data() + displs[r], static_cast<std::size_t>(counts[r]));
+    if (longest == 0) break;
   }
-#else
-  all = std::move(mine);
-  (void)encode;
-  (void)decode;
+  return parts;
+}
 #endif
+
+// The outputs in configuration order; a missing or failed configuration is an error.
+std::vector<Output> ordered_outputs(std::vector<Record> all,
+                                    const std::vector<Configuration>& configurations) {
   std::sort(all.begin(), all.end(), [](const Record& a, const Record& b) { return a.index < b.index; });
   if (all.size() != configurations.size())
     throw SweepError("sweep: results of some configurations are missing");
@@ -276,6 +278,28 @@ std::vector<Output> run(const Context& ctx, const std::vector<Configuration>& co
     out.push_back(std::move(r.output));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<Output> run(const Context& ctx, const std::vector<Configuration>& configurations, const Job& job,
+                        Split split) {
+  std::vector<Record> mine = run_assigned(ctx, configurations, job, split);
+  std::vector<Record> all;
+#if BEATSIM_WITH_MPI
+  if (ctx.distributed()) {
+    const std::vector<std::string> parts = gather_on_rank0(ctx, encode(mine));
+    if (ctx.rank() != 0) return {};
+    for (const std::string& p : parts) decode(p, all);
+  } else {
+    all = std::move(mine);
+  }
+#else
+  all = std::move(mine);
+  (void)encode;
+  (void)decode;
+#endif
+  return ordered_outputs(std::move(all), configurations);
 }
 
 void write_files(const std::filesystem::path& dir, const std::vector<Output>& outputs) {
