@@ -26,21 +26,21 @@ void print_summary(const SessionSummary& s, double fem_rate, std::ostream& out, 
   if (t.ticks_late > 0 || t.ticks_missed > 0) out << "late/missed: " << s.missed_reason << "\n";
 }
 
-void write_summary_json(const SessionSummary& s, const std::filesystem::path& file) {
-  std::ofstream out(file);
-  if (!out) throw std::runtime_error(file.string() + ": cannot open the summary for writing");
-  const haptic::TimingStats& t = s.timing;
-  auto str = [](const std::string& v) {
-    std::string r = "\"";
-    for (char c : v) {
-      if (c == '"' || c == '\\') r += '\\';
-      r += c;
-    }
-    return r + "\"";
-  };
-  out.precision(10);
-  out << "{\n"
-      << "  \"ticks_total\": " << t.ticks_total << ",\n"
+namespace {
+
+// A JSON string literal of v (quotes and backslashes escaped).
+std::string json_string(const std::string& v) {
+  std::string r = "\"";
+  for (char c : v) {
+    if (c == '"' || c == '\\') r += '\\';
+    r += c;
+  }
+  return r + "\"";
+}
+
+// The servo loop's timing and force figures.
+void write_servo_timing(std::ostream& out, const haptic::TimingStats& t) {
+  out << "  \"ticks_total\": " << t.ticks_total << ",\n"
       << "  \"ticks_late\": " << t.ticks_late << ",\n"
       << "  \"ticks_missed\": " << t.ticks_missed << ",\n"
       << "  \"compute_us_p50\": " << t.compute_us_p50 << ",\n"
@@ -56,8 +56,12 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"model_refreshes\": " << t.model_refreshes << ",\n"
       << "  \"watchdog_trips\": " << t.watchdog_trips << ",\n"
       << "  \"nonfinite_forces\": " << t.nonfinite << ",\n"
-      << "  \"log_dropped\": " << t.log_dropped << ",\n"
-      << "  \"contact_ticks\": " << s.contact_ticks << ",\n"
+      << "  \"log_dropped\": " << t.log_dropped << ",\n";
+}
+
+// The collision/force modes and the vision and FEM pipeline's figures.
+void write_pipeline_figures(std::ostream& out, const SessionSummary& s) {
+  out << "  \"contact_ticks\": " << s.contact_ticks << ",\n"
       << "  \"collision\": \"" << s.collision_start << "\",\n"
       << "  \"force_source\": \"" << s.force_start << "\",\n"
       << "  \"collision_end\": \"" << s.collision_end << "\",\n"
@@ -69,17 +73,22 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"solves\": " << s.solves << ",\n"
       << "  \"models_rejected\": " << s.models_rejected << ",\n"
       << "  \"solve_ms_mean\": " << s.solve_ms_mean << ",\n"
-      << "  \"solve_ms_max\": " << s.solve_ms_max << ",\n"
-      << "  \"scheduling\": " << str(t.scheduling) << ",\n"
+      << "  \"solve_ms_max\": " << s.solve_ms_max << ",\n";
+}
+
+// The scheduling, devices, models and CPU-stall diagnosis; the last field.
+void write_environment(std::ostream& out, const SessionSummary& s) {
+  const haptic::TimingStats& t = s.timing;
+  out << "  \"scheduling\": " << json_string(t.scheduling) << ",\n"
       << "  \"vision_fem_threads_fifo\": " << (s.worker_fifo ? "true" : "false") << ",\n"
       << "  \"memory_locked\": " << (s.memory_locked ? "true" : "false") << ",\n"
-      << "  \"device\": " << str(s.device) << ",\n"
-      << "  \"model\": " << str(s.model) << ",\n"
-      << "  \"vision\": " << str(s.vision) << ",\n"
+      << "  \"device\": " << json_string(s.device) << ",\n"
+      << "  \"model\": " << json_string(s.model) << ",\n"
+      << "  \"vision\": " << json_string(s.vision) << ",\n"
       << "  \"frames_skipped\": " << s.frames_skipped << ",\n"
       << "  \"track_ms_mean\": " << s.track_ms_mean << ",\n"
       << "  \"track_ms_max\": " << s.track_ms_max << ",\n"
-      << "  \"servo_cpu\": " << str(s.servo_cpu) << ",\n"
+      << "  \"servo_cpu\": " << json_string(s.servo_cpu) << ",\n"
       << "  \"timer_slack_1ns\": " << (s.timer_slack_1ns ? "true" : "false") << ",\n"
       << "  \"servo_runqueue_ms\": " << s.servo_runqueue_ms << ",\n"
       << "  \"servo_involuntary_switches\": " << s.servo_involuntary_switches << ",\n"
@@ -89,7 +98,20 @@ void write_summary_json(const SessionSummary& s, const std::filesystem::path& fi
       << "  \"probe_stalled_fraction\": " << s.probe_stalled_fraction << ",\n"
       << "  \"late_in_cpu_stall\": " << s.late_in_cpu_stall << ",\n"
       << "  \"missed_in_cpu_stall\": " << s.missed_in_cpu_stall << ",\n"
-      << "  \"missed_note\": " << str(s.missed_reason) << "\n}\n";
+      << "  \"missed_note\": " << json_string(s.missed_reason);
+}
+
+}  // namespace
+
+void write_summary_json(const SessionSummary& s, const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw std::runtime_error(file.string() + ": cannot open the summary for writing");
+  out.precision(10);
+  out << "{\n";
+  write_servo_timing(out, s.timing);
+  write_pipeline_figures(out, s);
+  write_environment(out, s);
+  out << "\n}\n";
   if (!out.flush()) throw std::runtime_error(file.string() + ": write failed");
 }
 
