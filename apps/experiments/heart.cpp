@@ -267,13 +267,64 @@ struct HeartSetup {
   }
 };
 
+// Recorded frames: the commanded motion (robot CSV) is the reference, compared as displacement
+// from the first frame since the robot's and the rig's origins differ.
+Track follow_recorded_against_robot(const char* name, const Options& o, const HeartSetup& h) {
+  Track tr = follow_recorded(name, o, h.rig, *h.rectifier);
+  tr.truth.setConstant(kNaN);
+  if (!o.robot_csv.empty()) {
+    const Eigen::MatrixX3d cmd = read_robot_csv(o.robot_csv);
+    if (cmd.rows() < tr.tracked.rows()) throw std::invalid_argument(o.robot_csv + ": fewer rows than frames");
+    for (Eigen::Index i = 0; i < tr.tracked.rows(); ++i)
+      tr.truth.row(i) = tr.tracked.row(0) + cmd.row(i) - cmd.row(0);
+  }
+  return tr;
+}
+
+// The twin's patch moved along the paper's trajectory, rendered and tracked.
+Track follow_paper_trajectory(const char* name, const Options& o, const HeartSetup& h,
+                              const vision::PaperTrajectory& traj, int frames, double fps) {
+  return follow(
+      name, h.rig, *h.rectifier, o, h.texture,
+      [&](double t) {
+        vision::HeartState s;
+        s.t = traj.position(t);
+        return s;
+      },
+      frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); },
+      [](double, const Eigen::Vector3d&) {});
+}
+
+// The experiment's report section; the charts it draws are added to r.files.
+std::string trajectory_report(const char* name, const Options& o, const HeartSetup& h, const Track& tr,
+                              double speed, bool recorded, double err, int valid, Result& r) {
+  const int frame_count = static_cast<int>(tr.time.size());
+  std::ostringstream md;
+  md << "## Experiment 5.2: tracking a point in 3-D\n\n"
+     << "The textured foam heart patch moves on x = 10 cos t, y = 10 sin t, z = 10 (cos t + sin t) mm at "
+     << speed << " mm/s; the SSD tracker (20 x 20 template, scanline search) follows the vessel at the "
+     << "patch centre over " << frame_count << " frames" << (recorded ? " (recorded frames)" : "")
+     << ".\n\n- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frame_count
+     << " frames valid)\n";
+  if (o.charts && tr.truth.allFinite()) {
+    const auto files =
+        render::write_trajectory_charts(h.dir / "figure9", tr.time, tr.tracked, tr.truth, tr.valid,
+                                        recorded ? "commanded (robot)" : "true (twin)");
+    for (const auto& f : files) {
+      md << "![" << f.stem().string() << "](" << name << "/" << f.filename().string() << ") ";
+      r.files.push_back(f);
+    }
+    md << "\n";
+  }
+  md << "\nTable: `" << name << "/trajectory.csv`; ParaView series: `" << name << "/trajectory.pvd`.\n\n";
+  return md.str();
+}
+
 }  // namespace
 
 Result trajectory(const Options& o) {
   constexpr const char* kName = "trajectory";
   const HeartSetup h(o, kName);
-  const auto& [scene, shape, rig, rectifier_ptr, texture, dir] = h;
-  const vision::Rectifier& rectifier = *rectifier_ptr;
   const vision::PaperTrajectory traj;  // x = 10 cos, y = 10 sin, z = 10 (cos + sin) mm at 50 mm/s
   // 60 frames a loop (about 34 fps at 50 mm/s); --quick follows the first third of the loop.
   const double fps = 60 / traj.period();
@@ -282,58 +333,18 @@ Result trajectory(const Options& o) {
     progress(kName, "the paper's trajectory: " + std::to_string(frames) + " frames at " +
                         std::to_string(fps) + " fps, " + std::to_string(traj.speed) + " mm/s");
   const bool recorded = !o.left.empty() || !o.stereo_video.empty();
-  Track tr;
-  if (recorded) {
-    // Recorded frames: the commanded motion (robot CSV) is the reference, compared as displacement
-    // from the first frame since the robot's and the rig's origins differ.
-    tr = follow_recorded(kName, o, rig, rectifier);
-    tr.truth.setConstant(kNaN);
-    if (!o.robot_csv.empty()) {
-      const Eigen::MatrixX3d cmd = read_robot_csv(o.robot_csv);
-      if (cmd.rows() < tr.tracked.rows())
-        throw std::invalid_argument(o.robot_csv + ": fewer rows than frames");
-      for (Eigen::Index i = 0; i < tr.tracked.rows(); ++i)
-        tr.truth.row(i) = tr.tracked.row(0) + cmd.row(i) - cmd.row(0);
-    }
-  } else {
-    tr = follow(
-        kName, rig, rectifier, o, texture,
-        [&](double t) {
-          vision::HeartState s;
-          s.t = traj.position(t);
-          return s;
-        },
-        frames, fps, 1e9, 1e9, [](double) { return Eigen::Vector3d::Zero(); },
-        [](double, const Eigen::Vector3d&) {});
-  }
+  const Track tr = recorded ? follow_recorded_against_robot(kName, o, h)
+                            : follow_paper_trajectory(kName, o, h, traj, frames, fps);
   const int frame_count = static_cast<int>(tr.time.size());
   const int valid = static_cast<int>(std::count(tr.valid.begin(), tr.valid.end(), 1));
   const double err = tr.truth.allFinite() ? tracking_rms(tr) : kNaN;
   Result r;
   r.metrics["trajectory.rms_mm"] = err;
   r.metrics["trajectory.valid_fraction"] = valid / static_cast<double>(frame_count);
-  write_track_csv(dir / "trajectory.csv", tr);
-  r.files.push_back(dir / "trajectory.csv");
-  r.files.push_back(write_track_pvd(dir, "trajectory", tr));
-  std::ostringstream md;
-  md << "## Experiment 5.2: tracking a point in 3-D\n\n"
-     << "The textured foam heart patch moves on x = 10 cos t, y = 10 sin t, z = 10 (cos t + sin t) mm at "
-     << traj.speed << " mm/s; the SSD tracker (20 x 20 template, scanline search) follows the vessel at the "
-     << "patch centre over " << frame_count << " frames" << (recorded ? " (recorded frames)" : "")
-     << ".\n\n- 3-D tracking RMS error: " << err << " mm (" << valid << "/" << frame_count
-     << " frames valid)\n";
-  if (o.charts && tr.truth.allFinite()) {
-    const auto files =
-        render::write_trajectory_charts(dir / "figure9", tr.time, tr.tracked, tr.truth, tr.valid,
-                                        recorded ? "commanded (robot)" : "true (twin)");
-    for (const auto& f : files) {
-      md << "![" << f.stem().string() << "](" << kName << "/" << f.filename().string() << ") ";
-      r.files.push_back(f);
-    }
-    md << "\n";
-  }
-  md << "\nTable: `" << kName << "/trajectory.csv`; ParaView series: `" << kName << "/trajectory.pvd`.\n\n";
-  r.report = md.str();
+  write_track_csv(h.dir / "trajectory.csv", tr);
+  r.files.push_back(h.dir / "trajectory.csv");
+  r.files.push_back(write_track_pvd(h.dir, "trajectory", tr));
+  r.report = trajectory_report(kName, o, h, tr, traj.speed, recorded, err, valid, r);
   return r;
 }
 
