@@ -11,6 +11,10 @@
 #include "tests/support/test_support.hpp"
 
 namespace beatsim::fuzz {
+
+// gtest prints a parameter it cannot name as its bytes (pointers, different every run).
+void PrintTo(const Target& t, std::ostream* os) { *os << t.name; }
+
 namespace {
 
 std::string bytes_of(const std::filesystem::path& p) {
