@@ -7,7 +7,9 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "vision/detail/cv_eigen.hpp"
@@ -57,10 +59,10 @@ void check_camera(const Camera& cam, const std::string& origin, const std::strin
   if (!all_finite(cam.D)) fail(origin, dkey, "has a non-finite entry");
 }
 
-cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const std::string& key, int rows,
-                    int cols) {
+// Reads an OpenCV matrix node. OpenCV allocates rows x cols before it reads the data, so a corrupt
+// size ("cols: =", a huge number) is refused here before it can reach OpenCV.
+cv::Mat read_cv_matrix(const cv::FileNode& node, const std::string& origin, const std::string& key) {
   if (!node.isMap() && !node.isSeq()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
-  // OpenCV allocates rows x cols before it reads the data: a corrupt size must not reach it.
   if (node.isMap()) {
     const cv::FileNode r = node["rows"], c = node["cols"], data = node["data"];
     if (!r.isInt() || !c.isInt() || static_cast<int>(r) < 1 || static_cast<int>(c) < 1 ||
@@ -75,6 +77,12 @@ cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const s
   } catch (const cv::Exception& e) {
     fail(origin, key, std::string("cannot be read as a matrix: ") + e.what());
   }
+  return m;
+}
+
+cv::Mat read_matrix(const cv::FileNode& node, const std::string& origin, const std::string& key, int rows,
+                    int cols) {
+  cv::Mat m = read_cv_matrix(node, origin, key);
   if (m.empty()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
   // Distortion and translation may be stored as a row or a column.
   if (m.rows * m.cols == rows * cols && (rows == 1 || cols == 1)) m = m.reshape(1, rows);
@@ -92,13 +100,7 @@ using detail::to_eigen;
 
 // A distortion vector stored as 1xN or Nx1, N one of OpenCV's model sizes.
 Eigen::VectorXd distortion_from(const cv::FileNode& node, const std::string& origin, const std::string& key) {
-  if (!node.isMap() && !node.isSeq()) fail(origin, key, "must be an OpenCV matrix (!!opencv-matrix)");
-  cv::Mat m;
-  try {
-    node >> m;
-  } catch (const cv::Exception& e) {
-    fail(origin, key, std::string("cannot be read as a matrix: ") + e.what());
-  }
+  const cv::Mat m = read_cv_matrix(node, origin, key);
   if (m.empty() || m.channels() != 1 || (m.rows != 1 && m.cols != 1))
     fail(origin, key, "must be a 1xN or Nx1 matrix with N = 4, 5, 8, 12 or 14");
   const auto n = static_cast<Eigen::Index>(m.total());
@@ -137,9 +139,24 @@ void validate_rig(const StereoRig& rig, const std::string& origin) {
   if (!all_finite(rig.t_wl)) fail(origin, "t_wl", "has a non-finite entry");
 }
 
+// Refuses, before OpenCV reads it, text that OpenCV 4.6's YAML parser cannot be trusted with: a
+// file far larger than any rig, and a second %YAML directive (after "---" it loops forever).
+void check_rig_text(const std::filesystem::path& file, const std::string& origin) {
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  if (std::filesystem::file_size(file) > kMaxBytes)
+    throw RigError(origin + ": larger than 1 MB, not a rig file");
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  if (text.find("%YAML", 1) != std::string::npos)
+    throw RigError(origin + ": a %YAML directive may stand only at the start of the file");
+}
+
 StereoRig read_rig(const std::filesystem::path& file) {
   const std::string origin = file.string();
   if (!std::filesystem::is_regular_file(file)) throw RigError(origin + ": rig file does not exist");
+  check_rig_text(file, origin);
   cv::FileStorage fs;
   try {
     if (!fs.open(origin, cv::FileStorage::READ))
